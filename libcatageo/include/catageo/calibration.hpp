@@ -1,0 +1,51 @@
+// SPDX-License-Identifier: GPL-3.0-or-later
+//
+// Calibration files. Three formats are read, detected from their fields:
+//
+//  * catageo's own YAML (`model: unified`), readable by cv::FileStorage:
+//      model: unified
+//      image_width: 800
+//      image_height: 600
+//      xi: 0.88235294
+//      fx: 197.647   fy: 197.647   cx: 399.5   cy: 299.5   skew: 0
+//      distortion: [k1, k2, p1, p2]         # optional, zeros
+//      blind_radius: 48   rim_radius: 287   # optional, px about (cx, cy)
+//      floor_height: 0.70                   # optional, m
+//  * OpenCV cv::omnidir calibration output (camera_matrix,
+//    distortion_coefficients, xi, image_width, image_height);
+//  * Kalibr camchain YAML (cam0: camera_model: omni, distortion_model:
+//    radtan, intrinsics: [xi, fu, fv, pu, pv], distortion_coeffs,
+//    resolution).
+//
+// Files are always written in catageo's own format.
+#pragma once
+
+#include <catageo/camera.hpp>
+#include <catageo/export.hpp>
+
+#include <string>
+
+namespace catageo {
+
+enum class CalibrationFormat { Catageo, OpenCVOmnidir, Kalibr };
+
+CATAGEO_EXPORT const char* toString(CalibrationFormat format);
+
+/// Reads a calibration file in any supported format. Throws IoError when
+/// the file cannot be read and DataError naming the file, the field and
+/// what is wrong when it is malformed.
+CATAGEO_EXPORT UnifiedCamera readCalibration(const std::string& path,
+                                             CalibrationFormat* format = nullptr);
+
+/// The same from text; `source` names it in error messages.
+CATAGEO_EXPORT UnifiedCamera parseCalibration(const std::string& text, const std::string& source,
+                                              CalibrationFormat* format = nullptr);
+
+/// The camera in catageo's own YAML format.
+CATAGEO_EXPORT std::string formatCalibration(const UnifiedCamera& camera);
+
+/// Writes the camera in catageo's own format, atomically.
+CATAGEO_EXPORT void writeCalibration(const std::string& path, const UnifiedCamera& camera,
+                                     bool overwrite = true);
+
+}  // namespace catageo

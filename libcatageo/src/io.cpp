@@ -1,0 +1,83 @@
+// SPDX-License-Identifier: GPL-3.0-or-later
+#include <catageo/error.hpp>
+#include <catageo/io.hpp>
+
+#include <cerrno>
+#include <cstring>
+#include <fstream>
+#include <sstream>
+
+#include <fcntl.h>
+#include <stdio.h>
+#include <sys/stat.h>
+#include <unistd.h>
+
+namespace catageo {
+namespace {
+
+std::string sysError() { return std::strerror(errno); }
+
+std::string directoryOf(const std::string& path) {
+  const auto slash = path.find_last_of('/');
+  if (slash == std::string::npos) return ".";
+  return slash == 0 ? "/" : path.substr(0, slash);
+}
+
+std::string baseName(const std::string& path) {
+  const auto slash = path.find_last_of('/');
+  return slash == std::string::npos ? path : path.substr(slash + 1);
+}
+
+}  // namespace
+
+void writeFileAtomically(const std::string& path, const std::string& content, bool overwrite) {
+  if (path.empty()) throw IoError(path, IoError::Operation::Write, "empty output path");
+  struct stat st {};
+  if (::stat(path.c_str(), &st) == 0) {
+    if (S_ISDIR(st.st_mode)) throw IoError(path, IoError::Operation::Write, "is a directory");
+    if (!overwrite) throw IoError(path, IoError::Operation::Write, "exists (use --overwrite to replace it)");
+  }
+  // The temporary file sits beside the target so that rename() is atomic.
+  std::string tmp = directoryOf(path) + "/." + baseName(path) + ".tmp-XXXXXX";
+  const int fd = ::mkstemp(tmp.data());
+  if (fd < 0) throw IoError(path, IoError::Operation::Write, "cannot create a file in its directory: " + sysError());
+  const char* p = content.data();
+  size_t left = content.size();
+  while (left > 0) {
+    const ssize_t n = ::write(fd, p, left);
+    if (n < 0) {
+      if (errno == EINTR) continue;
+      const std::string why = sysError();
+      ::close(fd);
+      ::unlink(tmp.c_str());
+      throw IoError(path, IoError::Operation::Write, "write failed: " + why);
+    }
+    p += n;
+    left -= static_cast<size_t>(n);
+  }
+  // mkstemp creates 0600; give the file the usual permissions.
+  const mode_t mask = ::umask(0);
+  ::umask(mask);
+  ::fchmod(fd, 0666 & ~mask);
+  if (::fsync(fd) != 0 || ::close(fd) != 0) {
+    const std::string why = sysError();
+    ::unlink(tmp.c_str());
+    throw IoError(path, IoError::Operation::Write, "write failed: " + why);
+  }
+  if (::rename(tmp.c_str(), path.c_str()) != 0) {
+    const std::string why = sysError();
+    ::unlink(tmp.c_str());
+    throw IoError(path, IoError::Operation::Write, "cannot replace: " + why);
+  }
+}
+
+std::string readFile(const std::string& path) {
+  std::ifstream in(path, std::ios::binary);
+  if (!in) throw IoError(path, IoError::Operation::Read, std::string("cannot open: ") + sysError());
+  std::ostringstream ss;
+  ss << in.rdbuf();
+  if (in.bad()) throw IoError(path, IoError::Operation::Read, "read failed");
+  return ss.str();
+}
+
+}  // namespace catageo

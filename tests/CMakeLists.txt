@@ -1,0 +1,21 @@
+# SPDX-License-Identifier: GPL-3.0-or-later
+find_package(GTest REQUIRED)
+find_package(OpenCV 4 REQUIRED COMPONENTS ccalib)  # cv::omnidir: an independent reference
+
+add_executable(catageo_tests
+  test_camera.cpp
+  test_calibration.cpp
+  test_metric.cpp
+)
+target_link_libraries(catageo_tests PRIVATE catageo::catageo opencv_ccalib opencv_calib3d
+  GTest::gtest GTest::gtest_main)
+target_compile_definitions(catageo_tests PRIVATE
+  CATAGEO_TEST_DATA="${CMAKE_CURRENT_SOURCE_DIR}/data"
+  CATAGEO_SAMPLE_DATA="${PROJECT_SOURCE_DIR}/data")
+include(GoogleTest)
+gtest_discover_tests(catageo_tests DISCOVERY_TIMEOUT 60)
+
+if(CATAGEO_BUILD_TOOLS)
+  add_test(NAME cli_camera COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/cli/test_camera_cli.sh
+    $<TARGET_FILE:catageo_cli> ${CMAKE_CURRENT_SOURCE_DIR}/data)
+endif()

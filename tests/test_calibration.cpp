@@ -1,0 +1,156 @@
+// SPDX-License-Identifier: GPL-3.0-or-later
+//
+// Calibration files in the three formats, round trips, and malformed files
+// rejected with a message naming the file, the field and the problem.
+#include <catageo/calibration.hpp>
+#include <catageo/error.hpp>
+#include <catageo/io.hpp>
+
+#include <gtest/gtest.h>
+
+#include <cstdio>
+#include <filesystem>
+
+using namespace catageo;
+
+namespace {
+const std::string kData = CATAGEO_TEST_DATA;
+
+std::string messageOf(const std::string& file) {
+  try {
+    readCalibration(kData + "/bad/" + file);
+  } catch (const DataError& e) {
+    EXPECT_NE(std::string(e.what()).find(file), std::string::npos) << "must name the file";
+    return e.what();
+  }
+  ADD_FAILURE() << file << " was accepted";
+  return "";
+}
+}  // namespace
+
+TEST(Calibration, ReadsCatageoFormat) {
+  CalibrationFormat f{};
+  const UnifiedCamera cam = readCalibration(kData + "/hyperbolic.yaml", &f);
+  EXPECT_EQ(f, CalibrationFormat::Catageo);
+  const CameraParameters& p = cam.parameters();
+  EXPECT_EQ(p.image_size, cv::Size(800, 600));
+  EXPECT_DOUBLE_EQ(p.xi, 15.0 / 17.0);
+  EXPECT_DOUBLE_EQ(p.fx, 420.0 * 8.0 / 17.0);
+  EXPECT_EQ(p.cx, 399.5);
+  EXPECT_EQ(p.blind_radius, 48.0);
+  EXPECT_EQ(p.rim_radius, 287.0);
+  EXPECT_EQ(p.floor_height, 0.70);
+}
+
+TEST(Calibration, ReadsOpenCVOmnidirYamlAndXml) {
+  for (const char* file : {"/omnidir.yaml", "/omnidir.xml"}) {
+    CalibrationFormat f{};
+    const UnifiedCamera cam = readCalibration(kData + file, &f);
+    EXPECT_EQ(f, CalibrationFormat::OpenCVOmnidir) << file;
+    const CameraParameters& p = cam.parameters();
+    EXPECT_EQ(p.image_size, cv::Size(1280, 960));
+    EXPECT_EQ(p.xi, 1.2743);
+    EXPECT_EQ(p.fx, 765.03);
+    EXPECT_EQ(p.skew, 1.2);
+    EXPECT_EQ(p.cx, 641.12);
+    EXPECT_EQ(p.fy, 763.91);
+    EXPECT_EQ(p.cy, 482.15);
+    EXPECT_EQ(p.distortion, cv::Vec4d(-0.2314, 0.0412, 1.2e-4, -3.4e-4));
+  }
+}
+
+TEST(Calibration, ReadsKalibrCamchainFirstCamera) {
+  CalibrationFormat f{};
+  const UnifiedCamera cam = readCalibration(kData + "/kalibr_camchain.yaml", &f);
+  EXPECT_EQ(f, CalibrationFormat::Kalibr);
+  const CameraParameters& p = cam.parameters();
+  EXPECT_EQ(p.image_size, cv::Size(752, 480));
+  EXPECT_EQ(p.xi, 0.9281);
+  EXPECT_EQ(p.fx, 461.27);
+  EXPECT_EQ(p.fy, 460.81);
+  EXPECT_EQ(p.cx, 367.53);
+  EXPECT_EQ(p.cy, 247.71);
+  EXPECT_EQ(p.distortion, cv::Vec4d(-0.0373, 0.00524, 0.000184, -0.000412));
+}
+
+TEST(Calibration, WritesItsOwnFormatAndReadsItBackExactly) {
+  for (const char* file : {"/omnidir.yaml", "/kalibr_camchain.yaml", "/hyperbolic.yaml"}) {
+    const UnifiedCamera cam = readCalibration(kData + file);
+    const auto out = std::filesystem::temp_directory_path() / ("catageo_rt_" + std::to_string(::getpid()) + ".yaml");
+    writeCalibration(out.string(), cam);
+    CalibrationFormat f{};
+    const UnifiedCamera back = readCalibration(out.string(), &f);
+    std::filesystem::remove(out);
+    EXPECT_EQ(f, CalibrationFormat::Catageo);
+    const CameraParameters &a = cam.parameters(), &b = back.parameters();
+    EXPECT_EQ(a.image_size, b.image_size);
+    EXPECT_EQ(a.xi, b.xi) << file;
+    EXPECT_EQ(a.fx, b.fx);
+    EXPECT_EQ(a.fy, b.fy);
+    EXPECT_EQ(a.cx, b.cx);
+    EXPECT_EQ(a.cy, b.cy);
+    EXPECT_EQ(a.skew, b.skew);
+    EXPECT_EQ(a.distortion, b.distortion);
+    EXPECT_EQ(a.blind_radius, b.blind_radius);
+    EXPECT_EQ(a.rim_radius, b.rim_radius);
+    EXPECT_EQ(a.floor_height, b.floor_height);
+  }
+}
+
+TEST(Calibration, WriteRefusesToOverwriteWhenAskedNotTo) {
+  const UnifiedCamera cam = readCalibration(kData + "/hyperbolic.yaml");
+  const auto out = std::filesystem::temp_directory_path() / ("catageo_ow_" + std::to_string(::getpid()) + ".yaml");
+  writeFileAtomically(out.string(), "keep me");
+  EXPECT_THROW(writeCalibration(out.string(), cam, false), IoError);
+  EXPECT_EQ(readFile(out.string()), "keep me");
+  std::filesystem::remove(out);
+}
+
+TEST(Calibration, MissingFileIsAnIoError) {
+  try {
+    readCalibration(kData + "/does_not_exist.yaml");
+    FAIL();
+  } catch (const IoError& e) {
+    EXPECT_EQ(e.operation(), IoError::Operation::Read);
+    EXPECT_NE(std::string(e.what()).find("does_not_exist.yaml"), std::string::npos);
+  }
+}
+
+struct BadCase {
+  const char* file;
+  const char* field;
+  const char* words;
+};
+
+class MalformedCalibration : public ::testing::TestWithParam<BadCase> {};
+
+TEST_P(MalformedCalibration, IsRejectedWithTheRightMessage) {
+  const BadCase c = GetParam();
+  const std::string msg = messageOf(c.file);
+  if (*c.field) EXPECT_NE(msg.find(std::string("field '") + c.field + "'"), std::string::npos) << msg;
+  EXPECT_NE(msg.find(c.words), std::string::npos) << msg;
+}
+
+INSTANTIATE_TEST_SUITE_P(
+    Files, MalformedCalibration,
+    ::testing::Values(BadCase{"missing_fy.yaml", "fy", "missing"},
+                      BadCase{"nan_xi.yaml", "xi", "finite"},
+                      BadCase{"inf_fx.yaml", "fx", "finite"},
+                      BadCase{"negative_xi.yaml", "xi", ">= 0"},
+                      BadCase{"singular_k.yaml", "fx", "singular"},
+                      BadCase{"string_xi.yaml", "xi", "must be a number, got a string"},
+                      BadCase{"float_width.yaml", "image_width", "integer"},
+                      BadCase{"blind_larger_than_rim.yaml", "blind_radius", "smaller than rim_radius"},
+                      BadCase{"negative_rim.yaml", "rim_radius", ">= 0"},
+                      BadCase{"short_distortion.yaml", "distortion", "must have 4 numbers"},
+                      BadCase{"wrong_model.yaml", "model", "unified"},
+                      BadCase{"unknown_format.yaml", "", "unknown calibration format"},
+                      BadCase{"empty.yaml", "", "empty"},
+                      BadCase{"not_yaml.yaml", "", "not a valid YAML"},
+                      BadCase{"kalibr_negative_xi.yaml", "cam0.intrinsics", "xi must be >= 0"},
+                      BadCase{"kalibr_pinhole.yaml", "cam0.camera_model", "omni"},
+                      BadCase{"omnidir_no_size.yaml", "image_height", "missing"}),
+    [](const ::testing::TestParamInfo<BadCase>& info) {
+      std::string n = info.param.file;
+      return n.substr(0, n.find('.'));
+    });

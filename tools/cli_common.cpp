@@ -1,0 +1,82 @@
+// SPDX-License-Identifier: GPL-3.0-or-later
+#include "cli_common.hpp"
+
+#include <catageo/error.hpp>
+
+#include <cmath>
+#include <cstdlib>
+#include <iostream>
+#include <sstream>
+
+namespace catageo::cli {
+
+void addCommonOptions(CLI::App& app, Common& common) {
+  app.add_flag("--json", common.json, "Print a machine-readable JSON summary on stdout");
+  app.add_flag("-q,--quiet", common.quiet, "Print nothing but errors on stderr");
+  app.add_flag("-v,--verbose", common.verbose, "More messages on stderr (repeat for more)");
+}
+
+std::vector<double> parseTuple(const std::string& text, size_t n, const std::string& what) {
+  std::vector<double> out;
+  std::stringstream ss(text);
+  std::string item;
+  while (std::getline(ss, item, ',')) {
+    char* end = nullptr;
+    const double v = std::strtod(item.c_str(), &end);
+    if (item.empty() || end == item.c_str() || *end != '\0' || !std::isfinite(v))
+      throw CLI::ValidationError(what, "'" + text + "' is not " + std::to_string(n) +
+                                           " comma-separated numbers");
+    out.push_back(v);
+  }
+  if (out.size() != n)
+    throw CLI::ValidationError(what, "'" + text + "' is not " + std::to_string(n) +
+                                         " comma-separated numbers");
+  return out;
+}
+
+CLI::Validator tupleValidator(size_t n) {
+  return CLI::Validator(
+      [n](std::string& s) -> std::string {
+        try {
+          parseTuple(s, n, "");
+        } catch (const CLI::ValidationError&) {
+          return "'" + s + "' is not " + std::to_string(n) + " comma-separated numbers";
+        }
+        return "";
+      },
+      n == 2 ? "X,Y" : "X,Y,Z");
+}
+
+void error(const std::string& sub, const std::string& message) {
+  std::cerr << "catageo " << sub << ": " << message << std::endl;
+}
+
+void info(const Common& c, const std::string& sub, const std::string& message) {
+  if (!c.quiet) std::cerr << "catageo " << sub << ": " << message << std::endl;
+}
+
+int guarded(const std::string& sub, const Action& action) {
+  try {
+    return action();
+  } catch (const catageo::IoError& e) {
+    error(sub, e.what());
+    return e.operation() == catageo::IoError::Operation::Read ? kNoInput : kCannotCreate;
+  } catch (const catageo::DataError& e) {
+    error(sub, e.what());
+    return kDataError;
+  } catch (const catageo::InvalidArgument& e) {
+    error(sub, e.what());
+    return kUsage;
+  } catch (const catageo::Error& e) {
+    error(sub, e.what());
+    return kDataError;
+  } catch (const std::bad_alloc&) {
+    error(sub, "out of memory");
+    return kInternal;
+  } catch (const std::exception& e) {
+    error(sub, std::string("internal error: ") + e.what());
+    return kInternal;
+  }
+}
+
+}  // namespace catageo::cli

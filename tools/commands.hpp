@@ -1,0 +1,13 @@
+// SPDX-License-Identifier: GPL-3.0-or-later
+//
+// The subcommands of catageo. Each adds itself to the app; its callback
+// sets the exit code.
+#pragma once
+
+#include <CLI/CLI.hpp>
+
+namespace catageo::cli {
+
+void addCameraCommand(CLI::App& app, int& exit_code);
+
+}  // namespace catageo::cli
