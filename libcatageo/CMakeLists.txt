@@ -4,6 +4,9 @@ add_library(catageo SHARED
   src/camera.cpp
   src/calibration.cpp
   src/metric.cpp
+  src/mesh.cpp
+  src/mesh_cdt.cpp
+  src/eikonal.cpp
   src/io.cpp
 )
 add_library(catageo::catageo ALIAS catageo)

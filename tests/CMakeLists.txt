@@ -6,6 +6,8 @@ add_executable(catageo_tests
   test_camera.cpp
   test_calibration.cpp
   test_metric.cpp
+  test_mesh.cpp
+  test_eikonal.cpp
 )
 target_link_libraries(catageo_tests PRIVATE catageo::catageo opencv_ccalib opencv_calib3d
   GTest::gtest GTest::gtest_main)

@@ -1,0 +1,237 @@
+// SPDX-License-Identifier: GPL-3.0-or-later
+//
+// Constrained Delaunay meshes of image regions with CGAL. CGAL stays in
+// this file: the public types are plain arrays.
+#include <catageo/error.hpp>
+#include <catageo/mesh.hpp>
+
+#include <CGAL/Constrained_Delaunay_triangulation_2.h>
+#include <CGAL/Delaunay_mesh_face_base_2.h>
+#include <CGAL/Delaunay_mesh_size_criteria_2.h>
+#include <CGAL/Delaunay_mesher_2.h>
+#include <CGAL/Exact_predicates_inexact_constructions_kernel.h>
+#include <opencv2/imgproc.hpp>
+
+#include <cmath>
+#include <queue>
+#include <unordered_map>
+
+namespace catageo {
+namespace {
+
+using Kernel = CGAL::Exact_predicates_inexact_constructions_kernel;
+using Vb = CGAL::Triangulation_vertex_base_2<Kernel>;
+using Fb = CGAL::Delaunay_mesh_face_base_2<Kernel>;
+using Tds = CGAL::Triangulation_data_structure_2<Vb, Fb>;
+// Exact_predicates_tag: simplified boundaries may touch or cross; CGAL
+// splits such constraints at their (approximate) intersection.
+using CDT = CGAL::Constrained_Delaunay_triangulation_2<Kernel, Tds, CGAL::Exact_predicates_tag>;
+using Point = Kernel::Point_2;
+
+// CGAL's size-and-shape criteria with the edge length measured in a metric
+// (at each edge's midpoint) instead of in pixels.
+class MetricSizeCriteria : public CGAL::Delaunay_mesh_size_criteria_2<CDT> {
+  using Base = CGAL::Delaunay_mesh_size_criteria_2<CDT>;
+
+ public:
+  MetricSizeCriteria(double shape_bound, double size_bound, const MetricField* metric, double scale)
+      : Base(shape_bound, size_bound), metric_(metric), scale_(scale) {}
+
+  class Is_bad : public Base::Is_bad {
+   public:
+    Is_bad(double shape_bound, double size_bound, const CDT::Geom_traits& traits,
+           const MetricField* metric, double scale)
+        : Base::Is_bad(shape_bound, size_bound, traits), metric_(metric), scale_(scale) {}
+    using Base::Is_bad::operator();
+
+    CGAL::Mesh_2::Face_badness operator()(const CDT::Face_handle& fh, Quality& q) const {
+      const Point* p[3] = {&fh->vertex(0)->point(), &fh->vertex(1)->point(), &fh->vertex(2)->point()};
+      double sq[3], msq = 0.0;
+      for (int k = 0; k < 3; ++k) {
+        const Point &a = *p[(k + 1) % 3], &b = *p[(k + 2) % 3];
+        const cv::Vec2d d(b.x() - a.x(), b.y() - a.y());
+        sq[k] = d.dot(d);
+        cv::Matx22d G;
+        if (metric_->evaluate({0.5 * (a.x() + b.x()), 0.5 * (a.y() + b.y())}, G))
+          msq = std::max(msq, d.dot(G * d) * scale_ * scale_);
+      }
+      std::sort(sq, sq + 3);
+      q.second = this->squared_size_bound > 0 ? msq / this->squared_size_bound : 0.0;
+      if (q.size() > 1) {
+        q.first = 1;
+        return CGAL::Mesh_2::IMPERATIVELY_BAD;
+      }
+      const double area2 = 2.0 * std::abs(CGAL::area(*p[0], *p[1], *p[2]));
+      q.first = area2 * area2 / (sq[2] * sq[1]);
+      return q.sine() < this->B ? CGAL::Mesh_2::BAD : CGAL::Mesh_2::NOT_BAD;
+    }
+
+   private:
+    const MetricField* metric_;
+    double scale_;
+  };
+
+  Is_bad is_bad_object() const {
+    return Is_bad(this->bound(), this->size_bound(), this->traits, metric_, scale_);
+  }
+
+ private:
+  const MetricField* metric_;
+  double scale_;
+};
+
+// Faces inside the region: an odd number of constraints crossed from the
+// infinite face (outer boundaries and holes alternate).
+void markDomain(CDT& cdt) {
+  for (auto f = cdt.all_faces_begin(); f != cdt.all_faces_end(); ++f) f->set_in_domain(false);
+  std::unordered_map<CDT::Face_handle, int> level;
+  std::queue<CDT::Face_handle> frontier, next;
+  frontier.push(cdt.infinite_face());
+  level[cdt.infinite_face()] = 0;
+  int depth = 0;
+  while (!frontier.empty()) {
+    while (!frontier.empty()) {
+      const CDT::Face_handle f = frontier.front();
+      frontier.pop();
+      f->set_in_domain(depth % 2 == 1);
+      for (int i = 0; i < 3; ++i) {
+        const CDT::Face_handle n = f->neighbor(i);
+        if (level.count(n)) continue;
+        if (cdt.is_constrained(CDT::Edge(f, i))) {
+          next.push(n);
+        } else {
+          level[n] = depth;
+          frontier.push(n);
+        }
+      }
+    }
+    ++depth;
+    while (!next.empty()) {
+      const CDT::Face_handle n = next.front();
+      next.pop();
+      if (level.count(n)) continue;
+      level[n] = depth;
+      frontier.push(n);
+    }
+  }
+}
+
+void checkOptions(const CdtOptions& o) {
+  if (!(o.simplify_tolerance >= 0.0 && o.simplify_tolerance <= 1.0))
+    throw InvalidArgument("mesh: simplify_tolerance must be in [0, 1] px");
+  if (!(o.max_edge >= 0.0) || !std::isfinite(o.max_edge))
+    throw InvalidArgument("mesh: max_edge must be >= 0 px");
+  if (o.max_edge > 0.0 && o.max_edge < 0.5)
+    throw InvalidArgument("mesh: max_edge below 0.5 px would mesh far below pixel resolution");
+  if (!(o.shape_bound > 0.0 && o.shape_bound <= 0.125))
+    throw InvalidArgument("mesh: shape_bound must be in (0, 0.125] (CGAL guarantees termination "
+                          "only up to 0.125, about 20.7 degrees)");
+  if (!(o.metric_scale > 0.0)) throw InvalidArgument("mesh: metric_scale must be > 0");
+}
+
+// Refines a constrained triangulation whose polygons are inserted, and
+// returns its in-domain faces as a TriangleMesh.
+TriangleMesh refineAndExtract(CDT& cdt, const CdtOptions& o) {
+  markDomain(cdt);
+  if (o.size_metric) {
+    CGAL::Delaunay_mesher_2<CDT, MetricSizeCriteria> mesher(
+        cdt, MetricSizeCriteria(o.shape_bound, o.max_edge, o.size_metric, o.metric_scale));
+    mesher.init(true);
+    mesher.refine_mesh();
+  } else {
+    using Criteria = CGAL::Delaunay_mesh_size_criteria_2<CDT>;
+    CGAL::Delaunay_mesher_2<CDT, Criteria> mesher(cdt, Criteria(o.shape_bound, o.max_edge));
+    mesher.init(true);
+    mesher.refine_mesh();
+  }
+  std::unordered_map<CDT::Vertex_handle, int> index;
+  std::vector<cv::Point2d> vertices;
+  std::vector<cv::Vec3i> triangles;
+  for (auto f = cdt.finite_faces_begin(); f != cdt.finite_faces_end(); ++f) {
+    if (!f->is_in_domain()) continue;
+    cv::Vec3i t;
+    for (int k = 0; k < 3; ++k) {
+      const CDT::Vertex_handle v = f->vertex(k);
+      auto it = index.find(v);
+      if (it == index.end()) {
+        it = index.emplace(v, static_cast<int>(vertices.size())).first;
+        vertices.emplace_back(v->point().x(), v->point().y());
+      }
+      t[k] = it->second;
+    }
+    triangles.push_back(t);
+  }
+  if (triangles.empty()) throw DataError("mask", "", "the region has no area to mesh");
+  return TriangleMesh(std::move(vertices), std::move(triangles));
+}
+
+void insertPolygon(CDT& cdt, const std::vector<cv::Point2d>& poly) {
+  std::vector<CDT::Vertex_handle> vh;
+  vh.reserve(poly.size());
+  for (const cv::Point2d& p : poly) vh.push_back(cdt.insert(Point(p.x, p.y)));
+  for (size_t i = 0; i < vh.size(); ++i) {
+    const auto a = vh[i], b = vh[(i + 1) % vh.size()];
+    if (a != b) cdt.insert_constraint(a, b);
+  }
+}
+
+std::vector<cv::Point2d> circle(cv::Point2d c, double r, double sag) {
+  const int n = std::max(12, static_cast<int>(std::ceil(CV_PI / std::acos(1.0 - std::min(sag / r, 1.0)))));
+  std::vector<cv::Point2d> out;
+  for (int i = 0; i < n; ++i) {
+    const double a = 2.0 * CV_PI * i / n;
+    out.emplace_back(c.x + r * std::cos(a), c.y + r * std::sin(a));
+  }
+  return out;
+}
+
+}  // namespace
+
+TriangleMesh meshFromMask(cv::InputArray maskIn, const CdtOptions& o) {
+  checkOptions(o);
+  const cv::Mat mask = maskIn.getMat();
+  if (mask.empty()) throw DataError("mask", "", "the mask is empty");
+  if (mask.type() != CV_8U) throw DataError("mask", "", "the mask must be 8-bit single-channel");
+  cv::Mat binary = mask != 0;
+  std::vector<std::vector<cv::Point>> contours;
+  std::vector<cv::Vec4i> hierarchy;
+  cv::findContours(binary, contours, hierarchy, cv::RETR_CCOMP, cv::CHAIN_APPROX_NONE);
+  CDT cdt;
+  int polygons = 0;
+  for (const auto& contour : contours) {
+    if (std::abs(cv::contourArea(contour)) < o.min_region_area) continue;
+    std::vector<cv::Point> simple;
+    if (o.simplify_tolerance > 0.0)
+      cv::approxPolyDP(contour, simple, o.simplify_tolerance, true);
+    else
+      simple = contour;
+    if (simple.size() < 3) continue;
+    std::vector<cv::Point2d> poly(simple.begin(), simple.end());
+    insertPolygon(cdt, poly);
+    ++polygons;
+  }
+  if (polygons == 0)
+    throw DataError("mask", "", "no region of at least " + std::to_string(o.min_region_area) +
+                                    " px^2 to mesh");
+  return refineAndExtract(cdt, o);
+}
+
+TriangleMesh meshAnnulus(const UnifiedCamera& camera, const CdtOptions& o) {
+  checkOptions(o);
+  const CameraParameters& p = camera.parameters();
+  const double rim = camera.effectiveRimRadius();
+  const cv::Point2d c(p.cx, p.cy);
+  const bool inside = c.x - rim >= 0 && c.y - rim >= 0 && c.x + rim <= p.image_size.width - 1.0 &&
+                      c.y + rim <= p.image_size.height - 1.0;
+  if (!inside || rim <= p.blind_radius) {
+    CdtOptions mask_options = o;
+    return meshFromMask(camera.domainMask(), mask_options);
+  }
+  CDT cdt;
+  const double sag = std::max(0.05, std::min(0.25, o.simplify_tolerance));
+  insertPolygon(cdt, circle(c, rim, sag));
+  if (p.blind_radius > 0.0) insertPolygon(cdt, circle(c, p.blind_radius, sag));
+  return refineAndExtract(cdt, o);
+}
+
+}  // namespace catageo

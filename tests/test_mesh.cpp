@@ -1,0 +1,159 @@
+// SPDX-License-Identifier: GPL-3.0-or-later
+//
+// Meshes against geometry that does not come from the mesher: areas of
+// analytic shapes, exact interpolation of linear fields, topology counts.
+#include "test_cameras.hpp"
+
+#include <catageo/error.hpp>
+#include <catageo/mesh.hpp>
+
+#include <gtest/gtest.h>
+#include <opencv2/imgproc.hpp>
+
+#include <cmath>
+#include <numeric>
+
+using namespace catageo;
+
+namespace {
+
+double totalArea(const TriangleMesh& m) {
+  double a = 0.0;
+  for (int t = 0; t < static_cast<int>(m.triangleCount()); ++t) a += m.area(t);
+  return a;
+}
+
+// A disc of radius 100 with a square hole, as a mask.
+cv::Mat discWithHole() {
+  cv::Mat mask(300, 300, CV_8U, cv::Scalar(0));
+  cv::circle(mask, {150, 150}, 100, cv::Scalar(255), -1);
+  cv::rectangle(mask, cv::Rect(130, 130, 41, 41), cv::Scalar(0), -1);
+  return mask;
+}
+
+}  // namespace
+
+TEST(GridMesh, CoversThePixelCentres) {
+  const TriangleMesh m = gridMesh({40, 30});
+  EXPECT_EQ(m.vertexCount(), 1200u);
+  EXPECT_EQ(m.triangleCount(), 2u * 39 * 29);
+  EXPECT_NEAR(totalArea(m), 39.0 * 29.0, 1e-9);
+  EXPECT_EQ(m.stencilTriangles().size(), 2u * 39 * 29);
+  // Boundary: the outer ring of pixels.
+  EXPECT_EQ(m.boundaryVertices().size(), 2u * (40 + 30) - 4);
+  for (int t = 0; t < static_cast<int>(m.triangleCount()); ++t) EXPECT_GT(m.area(t), 0.0);
+}
+
+TEST(GridMesh, FollowsAMask) {
+  cv::Mat mask(50, 50, CV_8U, cv::Scalar(0));
+  mask(cv::Rect(10, 10, 20, 15)).setTo(255);
+  mask.at<uchar>(40, 40) = 255;  // an isolated pixel: no triangle, dropped
+  const TriangleMesh m = gridMesh(mask.size(), mask);
+  EXPECT_EQ(m.vertexCount(), 300u);
+  EXPECT_NEAR(totalArea(m), 19.0 * 14.0, 1e-9);
+  EXPECT_THROW(gridMesh({50, 50}, cv::Mat(10, 10, CV_8U)), InvalidArgument);
+}
+
+TEST(Mesh, LinearFieldsInterpolateAndRasterizeExactly) {
+  const TriangleMesh m = meshFromMask(discWithHole(), {1.0, 6.0});
+  std::vector<double> f(m.vertexCount());
+  auto linear = [](const cv::Point2d& p) { return 3.0 * p.x - 2.0 * p.y + 7.0; };
+  for (size_t v = 0; v < f.size(); ++v) f[v] = linear(m.vertices()[v]);
+  for (const cv::Point2d p : {cv::Point2d(100.3, 150.7), cv::Point2d(150.0, 60.2), cv::Point2d(199.9, 149.1)}) {
+    EXPECT_NEAR(m.interpolate(f, p), linear(p), 1e-9) << p;
+  }
+  EXPECT_TRUE(std::isnan(m.interpolate(f, {150, 150})));  // in the hole
+  EXPECT_TRUE(std::isnan(m.interpolate(f, {10, 10})));    // outside
+  const cv::Mat r = m.rasterize(f, {300, 300});
+  int inside = 0;
+  for (int y = 0; y < 300; ++y)
+    for (int x = 0; x < 300; ++x) {
+      const float v = r.at<float>(y, x);
+      if (std::isnan(v)) continue;
+      ++inside;
+      EXPECT_NEAR(v, linear({double(x), double(y)}), 1e-3);
+    }
+  // The rasterised region is the disc minus the hole, to within its boundary.
+  const double area = CV_PI * 100 * 100 - 41 * 41;
+  EXPECT_NEAR(inside, area, 2 * CV_PI * 100 * 1.5 + 4 * 41 * 1.5);
+}
+
+TEST(CdtMesh, RegionAreaAndQuality) {
+  const cv::Mat mask = discWithHole();
+  for (double size : {16.0, 8.0, 4.0}) {
+    const TriangleMesh m = meshFromMask(mask, {1.0, size});
+    // The mask's own polygonal area (pixel-centre contours), within the
+    // simplification tolerance along the boundary.
+    std::vector<std::vector<cv::Point>> contours;
+    cv::findContours(mask.clone(), contours, cv::RETR_CCOMP, cv::CHAIN_APPROX_NONE);
+    ASSERT_EQ(contours.size(), 2u);
+    const double a0 = std::abs(cv::contourArea(contours[0]));
+    const double a1 = std::abs(cv::contourArea(contours[1]));
+    const double area = std::max(a0, a1) - std::min(a0, a1);  // outer minus hole
+    EXPECT_NEAR(totalArea(m), area, 1.0 * (2 * CV_PI * 100 + 4 * 41)) << size;
+    const MeshStatistics s = meshStatistics(m);
+    EXPECT_GE(s.min_angle_deg, 20.0) << s.briefReport();  // CGAL's shape bound B = 0.125
+    // Edges no longer than the size criterion (CGAL meets it exactly).
+    for (const cv::Vec3i& t : m.triangles())
+      for (int k = 0; k < 3; ++k) {
+        const cv::Point2d d = m.vertices()[t[k]] - m.vertices()[t[(k + 1) % 3]];
+        EXPECT_LE(std::hypot(d.x, d.y), size + 1e-9);
+      }
+    // One outer boundary and one hole: boundary vertices lie on both.
+    EXPECT_GT(m.boundaryVertices().size(), 20u);
+  }
+}
+
+TEST(CdtMesh, SizeCanFollowAMetric) {
+  const cv::Mat mask = discWithHole();
+  // A metric twice as long in x: edges along x get half as long.
+  const MetricField G = MetricField::constant({4.0, 0.0, 0.0, 1.0});
+  CdtOptions o{1.0, 8.0};
+  o.size_metric = &G;
+  const TriangleMesh m = meshFromMask(mask, o);
+  const TriangleMesh plain = meshFromMask(mask, {1.0, 8.0});
+  EXPECT_GT(m.triangleCount(), 1.5 * plain.triangleCount());
+  for (const cv::Vec3i& t : m.triangles())
+    for (int k = 0; k < 3; ++k) {
+      const cv::Point2d d = m.vertices()[t[k]] - m.vertices()[t[(k + 1) % 3]];
+      EXPECT_LE(std::sqrt(4 * d.x * d.x + d.y * d.y), 8.0 + 1e-9);
+    }
+}
+
+TEST(CdtMesh, AnnulusOfTheCamera) {
+  const UnifiedCamera cam(catageo::test::baseParameters(15.0 / 17.0));
+  const TriangleMesh m = meshAnnulus(cam, {0.25, 10.0});
+  const double area = CV_PI * (287.0 * 287.0 - 48.0 * 48.0);
+  EXPECT_NEAR(totalArea(m), area, 0.002 * area);
+  EXPECT_FALSE(m.locate({399.5, 299.5}).inside());
+  EXPECT_TRUE(m.locate({399.5 + 100, 299.5}).inside());
+  EXPECT_FALSE(m.locate({399.5 + 290, 299.5}).inside());
+}
+
+TEST(CdtMesh, ObtuseShareGrowsWithAnisotropy) {
+  const TriangleMesh m = meshFromMask(discWithHole(), {1.0, 8.0});
+  const double iso = meshStatistics(m).obtuse_share;
+  const double aniso = meshStatistics(m, MetricField::constant({100.0, 0.0, 0.0, 1.0})).obtuse_share;
+  EXPECT_GT(aniso, iso);
+  EXPECT_LT(iso, 0.5);
+}
+
+TEST(CdtMesh, BadMasksAreDataErrors) {
+  EXPECT_THROW(meshFromMask(cv::Mat()), DataError);
+  EXPECT_THROW(meshFromMask(cv::Mat(10, 10, CV_8U, cv::Scalar(0))), DataError);
+  EXPECT_THROW(meshFromMask(cv::Mat(10, 10, CV_16U, cv::Scalar(1))), DataError);
+  cv::Mat dot(20, 20, CV_8U, cv::Scalar(0));
+  dot.at<uchar>(5, 5) = 255;
+  EXPECT_THROW(meshFromMask(dot), DataError);
+  EXPECT_THROW(meshFromMask(discWithHole(), {2.0, 8.0}), InvalidArgument);
+  EXPECT_THROW(meshFromMask(discWithHole(), {1.0, 0.1}), InvalidArgument);
+}
+
+TEST(Mesh, RejectsBrokenTopology) {
+  std::vector<cv::Point2d> v = {{0, 0}, {1, 0}, {0, 1}, {1, 1}, {-1, -1}};
+  EXPECT_THROW(TriangleMesh(v, {{0, 1, 7}}), InvalidArgument);
+  EXPECT_THROW(TriangleMesh(v, {{0, 1, 1}}), InvalidArgument);
+  EXPECT_THROW(TriangleMesh(v, {{0, 1, 3}, {0, 1, 2}, {0, 1, 4}}), InvalidArgument);  // edge in three
+  const TriangleMesh ok(v, {{0, 2, 1}});  // clockwise input is reoriented
+  EXPECT_GT(ok.area(0), 0.0);
+}
