@@ -185,7 +185,7 @@ int unfold(const TriangleMesh& mesh, const std::vector<uint8_t>& valid, int t, i
   const cv::Vec2d e2(X[x2].x - X[x3].x, X[x2].y - X[x3].y);
   const cv::Vec2d Me1 = M * e1, Me2 = M * e2;
   int p = x1, q = x2, cur = t;
-  for (int step = 0; step < 24; ++step) {
+  for (int step = 0; step < 64; ++step) {
     const int e = localEdge(mesh.triangles()[cur], p, q);
     const int n = mesh.neighbour(cur, e);
     if (n < 0) return -1;
@@ -383,6 +383,22 @@ void FastMarching::addSourcePoint(const cv::Point2d& p, double radius) {
   // order.
   const auto& T = d.mesh.triangles();
   const auto& X = d.mesh.vertices();
+  // The region is a metric ball that spans `radius` px across its narrowest
+  // direction: an anisotropic metric's front is an ellipse whose sharp ends
+  // need as many pixels behind them as a round front.
+  cv::Matx22d Gp;
+  const bool have = d.metric.evaluate(p, Gp);
+  double reach = radius;  // in the metric's units
+  if (have) {
+    const double tr = Gp(0, 0) + Gp(1, 1), det = Gp(0, 0) * Gp(1, 1) - Gp(0, 1) * Gp(1, 0);
+    const double lmax = 0.5 * tr + std::sqrt(std::max(0.0, 0.25 * tr * tr - det));
+    reach = radius * std::sqrt(lmax);
+  }
+  auto within = [&](int w) {
+    const cv::Vec2d e(X[w].x - p.x, X[w].y - p.y);
+    if (std::hypot(e[0], e[1]) > 4.0 * radius) return false;  // a cap for extreme anisotropy
+    return have ? std::sqrt(e.dot(Gp * e)) <= reach : std::hypot(e[0], e[1]) <= radius;
+  };
   std::vector<int> seeds, frontier;
   std::vector<uint8_t>& seen = d.state;  // scratch: reset by solve()
   auto visit = [&](int v) {
@@ -398,7 +414,7 @@ void FastMarching::addSourcePoint(const cv::Point2d& p, double radius) {
     for (const int* it = d.mesh.incidentBegin(v); it != d.mesh.incidentEnd(v); ++it)
       for (int j = 0; j < 3; ++j) {
         const int w = T[*it][j];
-        if (ring || std::hypot(X[w].x - p.x, X[w].y - p.y) <= radius) visit(w);
+        if (ring || within(w)) visit(w);
       }
   }
   bool any = false;

@@ -105,9 +105,10 @@ class CATAGEO_EXPORT FastMarching {
   /// Vertex v starts at distance d0 >= 0.
   void addSourceVertex(int v, double d0 = 0.0);
   /// A point source. The vertices of its triangle, their one-ring and the
-  /// vertices within `radius` px start at the metric length of the straight
-  /// segment from p (the exact local distance). Throws InvalidArgument
-  /// outside the mesh.
+  /// vertices of a metric ball around p that spans `radius` px across its
+  /// narrowest direction (at most 4 radius px long) start at the metric
+  /// length of the straight segment from p: the exact local distance.
+  /// Throws InvalidArgument outside the mesh.
   void addSourcePoint(const cv::Point2d& p, double radius = kDefaultSourceRadius);
   /// The default initialisation radius of point sources [px].
   static constexpr double kDefaultSourceRadius = 5.0;
