@@ -34,15 +34,9 @@ namespace detail {
 
 constexpr double kInf = std::numeric_limits<double>::infinity();
 
-// A triangle update for vertex x3 from base vertices a (x1) and b (x2):
-// with e = x1 - x3 and w = x2 - x1 in the triangle's metric M,
-// |e + l w|_M^2 = A l^2 + 2 B l + C.
+// A triangle update of vertex x3 from its base vertices a (x1) and b (x2).
 struct VirtualTriangle {
   int a, b;
-  double A, B;
-  double K;          // A C - B^2 (4 area^2 in the metric)
-  double inv_A;      // 1 / A
-  double ea, eb;     // |x1 - x3|_M, |x2 - x3|_M: the edge updates
 };
 
 // The vertex x3 that depends on vertex v, and the metric length of the
@@ -54,7 +48,12 @@ struct Dependent {
 
 enum : uint8_t { kFar = 0, kTrial = 1, kAccepted = 2, kInvalid = 3 };
 
-// Binary min-heap of vertices keyed by distance, with decrease-key.
+// Marks a dependent's triangle update in which the accepted vertex is x1.
+constexpr int kVIsFirst = 1 << 30;
+
+// 4-ary min-heap of vertices keyed by distance, with decrease-key: half
+// the depth of a binary heap. Keys live in the heap beside their vertex so
+// that sifting reads one array.
 class VertexHeap {
  public:
   void reset(size_t n) {
@@ -62,57 +61,60 @@ class VertexHeap {
     pos_.assign(n, -1);
   }
   bool empty() const { return heap_.empty(); }
-  void push(int v, const std::vector<double>& key) {
-    if (pos_[v] < 0) {
-      pos_[v] = static_cast<int>(heap_.size());
-      heap_.push_back(v);
+  /// Inserts v, or lowers its key.
+  void push(int v, double key) {
+    int i = pos_[v];
+    if (i < 0) {
+      i = static_cast<int>(heap_.size());
+      heap_.push_back({key, v});
     }
-    up(pos_[v], key);
+    up(i, {key, v});
   }
-  int pop(const std::vector<double>& key) {
-    const int top = heap_[0];
+  int pop() {
+    const int top = heap_[0].vertex;
     pos_[top] = -1;
-    const int last = heap_.back();
+    const Entry last = heap_.back();
     heap_.pop_back();
-    if (!heap_.empty()) {
-      heap_[0] = last;
-      pos_[last] = 0;
-      down(0, key);
-    }
+    if (!heap_.empty()) down(last);
     return top;
   }
 
  private:
-  void up(int i, const std::vector<double>& key) {
-    const int v = heap_[i];
-    const double k = key[v];
+  struct Entry {
+    double key;
+    int vertex;
+  };
+  void up(int i, Entry e) {
     while (i > 0) {
-      const int parent = (i - 1) >> 1;
-      if (key[heap_[parent]] <= k) break;
+      const int parent = (i - 1) >> 2;
+      if (heap_[parent].key <= e.key) break;
       heap_[i] = heap_[parent];
-      pos_[heap_[i]] = i;
+      pos_[heap_[i].vertex] = i;
       i = parent;
     }
-    heap_[i] = v;
-    pos_[v] = i;
+    heap_[i] = e;
+    pos_[e.vertex] = i;
   }
-  void down(int i, const std::vector<double>& key) {
+  // Sifts e down from the root.
+  void down(Entry e) {
     const int n = static_cast<int>(heap_.size());
-    const int v = heap_[i];
-    const double k = key[v];
+    int i = 0;
     for (;;) {
-      int c = 2 * i + 1;
-      if (c >= n) break;
-      if (c + 1 < n && key[heap_[c + 1]] < key[heap_[c]]) ++c;
-      if (key[heap_[c]] >= k) break;
+      const int first = 4 * i + 1;
+      if (first >= n) break;
+      int c = first;
+      const int last = std::min(first + 4, n);
+      for (int j = first + 1; j < last; ++j)
+        if (heap_[j].key < heap_[c].key) c = j;
+      if (heap_[c].key >= e.key) break;
       heap_[i] = heap_[c];
-      pos_[heap_[i]] = i;
+      pos_[heap_[i].vertex] = i;
       i = c;
     }
-    heap_[i] = v;
-    pos_[v] = i;
+    heap_[i] = e;
+    pos_[e.vertex] = i;
   }
-  std::vector<int> heap_;
+  std::vector<Entry> heap_;
   std::vector<int> pos_;
 };
 
@@ -120,13 +122,12 @@ struct FastMarchingData {
   TriangleMesh mesh;
   MetricField metric;
   std::vector<cv::Matx22d> vmetric;
+  std::vector<cv::Vec3d> g;        // the same metric as (g11, g12, g22), for the march
   std::vector<uint8_t> valid;
-  std::vector<int> vt_offset;
-  std::vector<VirtualTriangle> vt;
-  std::vector<int> dep_offset;    // CSR: vertex v -> its dependents
+  std::vector<int> dep_offset;     // CSR: vertex v -> its dependents
   std::vector<Dependent> dep;
-  std::vector<int> dep_vt_offset;  // CSR: dependent entry -> virtual triangles
-  std::vector<int> dep_vt;
+  std::vector<int> dep_vt_offset;  // CSR: dependent entry -> triangle updates
+  std::vector<int> dep_vt;         // the other base vertex, top bit set when v is x1
   FastMarchingSetup setup;
 
   std::vector<std::pair<int, double>> source_vertices;
@@ -143,28 +144,33 @@ struct FastMarchingData {
 
 namespace {
 
-VirtualTriangle makeVirtual(const std::vector<cv::Point2d>& X, int x3, int a, int b,
-                            const cv::Matx22d& M) {
-  const cv::Vec2d e(X[a].x - X[x3].x, X[a].y - X[x3].y);
-  const cv::Vec2d w(X[b].x - X[a].x, X[b].y - X[a].y);
-  const cv::Vec2d Mw = M * w;
-  const double A = w.dot(Mw), B = e.dot(Mw), C = e.dot(M * e);
-  return {a, b, A, B, A * C - B * B, 1.0 / A, std::sqrt(C), std::sqrt(std::max(0.0, A + 2.0 * B + C))};
-}
-
-// The smallest D3 = min_l D1 + l (D2 - D1) + |e + l w|_M over l in [0, 1],
-// in closed form, or the edge updates when the minimiser is outside.
-// Setting the derivative to zero gives |e + l w|_M^2 = K / (A - delta^2)
-// and A l + B = -delta |e + l w|_M.
-inline double triangleUpdate(const VirtualTriangle& t, double D1, double D2) {
+// The smallest D3 = min_l D1 + l (D2 - D1) + |e + l w|_M over l in [0, 1]
+// with e = x1 - x3, w = x2 - x1 and M the mean metric of the three
+// vertices, so that |e + l w|_M^2 = A l^2 + 2 B l + C. Setting the
+// derivative to zero gives |e + l w|_M^2 = (A C - B^2) / (A - delta^2) and
+// A l + B = -delta |e + l w|_M; outside [0, 1] the edge updates apply.
+// Computed from the vertices on the fly: they are neighbours in memory,
+// where precomputed coefficients would be scattered.
+inline double triangleUpdate(const cv::Point2d* X, const cv::Vec3d* g, int x3, int a, int b,
+                             double D1, double D2) {
+  const double g11 = (g[x3][0] + g[a][0] + g[b][0]) * (1.0 / 3.0);
+  const double g12 = (g[x3][1] + g[a][1] + g[b][1]) * (1.0 / 3.0);
+  const double g22 = (g[x3][2] + g[a][2] + g[b][2]) * (1.0 / 3.0);
+  const double ex = X[a].x - X[x3].x, ey = X[a].y - X[x3].y;
+  const double wx = X[b].x - X[a].x, wy = X[b].y - X[a].y;
+  const double mwx = g11 * wx + g12 * wy, mwy = g12 * wx + g22 * wy;
+  const double A = wx * mwx + wy * mwy;
+  const double B = ex * mwx + ey * mwy;
+  const double C = g11 * ex * ex + 2.0 * g12 * ex * ey + g22 * ey * ey;
   const double delta = D2 - D1;
-  const double denom = t.A - delta * delta;
-  if (denom > 0.0 && t.K > 0.0) {
-    const double s = std::sqrt(t.K / denom);
-    const double l = (-t.B - delta * s) * t.inv_A;
+  const double denom = A - delta * delta;
+  const double K = A * C - B * B;
+  if (denom > 0.0 && K > 0.0) {
+    const double s = std::sqrt(K / denom);
+    const double l = (-B - delta * s) / A;
     if (l >= 0.0 && l <= 1.0) return D1 + l * delta + s;
   }
-  return std::min(D1 + t.ea, D2 + t.eb);
+  return std::min(D1 + std::sqrt(C), D2 + std::sqrt(std::max(0.0, A + 2.0 * B + C)));
 }
 
 int localEdge(const cv::Vec3i& t, int p, int q) {
@@ -219,12 +225,14 @@ FastMarching::FastMarching(const TriangleMesh& mesh, const MetricField& metric)
   const auto& T = d.mesh.triangles();
   const int nv = static_cast<int>(X.size());
   d.vmetric.resize(nv);
+  d.g.resize(nv);
   d.valid.assign(nv, 0);
   for (int v = 0; v < nv; ++v) {
     cv::Matx22d G;
     if (metric.evaluate(X[v], G) && std::isfinite(G(0, 0)) && std::isfinite(G(0, 1)) &&
         std::isfinite(G(1, 1)) && G(0, 0) > 0 && G(0, 0) * G(1, 1) - G(0, 1) * G(1, 0) > 0) {
       d.vmetric[v] = G;
+      d.g[v] = cv::Vec3d(G(0, 0), 0.5 * (G(0, 1) + G(1, 0)), G(1, 1));
       d.valid[v] = 1;
     } else {
       ++d.setup.invalid_vertices;
@@ -233,7 +241,6 @@ FastMarching::FastMarching(const TriangleMesh& mesh, const MetricField& metric)
 
   // Virtual triangles per vertex x3: its incident faces, obtuse angles
   // split by unfolding, and the mesh's extra stencil triangles.
-  d.vt_offset.assign(nv + 1, 0);
   std::vector<std::vector<detail::VirtualTriangle>> per(nv);
   auto corner = [&](const cv::Vec3i& t, int k, int face) {
     const int x3 = t[k], x1 = t[(k + 1) % 3], x2 = t[(k + 2) % 3];
@@ -242,7 +249,7 @@ FastMarching::FastMarching(const TriangleMesh& mesh, const MetricField& metric)
     const cv::Vec2d e1(X[x1].x - X[x3].x, X[x1].y - X[x3].y);
     const cv::Vec2d e2(X[x2].x - X[x3].x, X[x2].y - X[x3].y);
     if (e1.dot(M * e2) >= 0.0) {
-      per[x3].push_back(detail::makeVirtual(X, x3, x1, x2, M));
+      per[x3].push_back({x1, x2});
       return;
     }
     if (face < 0) return;  // an obtuse stencil triangle adds nothing
@@ -253,8 +260,8 @@ FastMarching::FastMarching(const TriangleMesh& mesh, const MetricField& metric)
       return;
     }
     ++d.setup.unfolded;
-    per[x3].push_back(detail::makeVirtual(X, x3, x1, r, M));
-    per[x3].push_back(detail::makeVirtual(X, x3, r, x2, M));
+    per[x3].push_back({x1, r});
+    per[x3].push_back({r, x2});
   };
   for (int f = 0; f < static_cast<int>(T.size()); ++f)
     for (int k = 0; k < 3; ++k) corner(T[f], k, f);
@@ -277,13 +284,7 @@ FastMarching::FastMarching(const TriangleMesh& mesh, const MetricField& metric)
     d.setup.redundant += list.size() - kept.size();
     list.swap(kept);
   }
-  for (int v = 0; v < nv; ++v) d.vt_offset[v + 1] = d.vt_offset[v] + static_cast<int>(per[v].size());
-  d.vt.reserve(d.vt_offset[nv]);
-  for (auto& p : per) {
-    d.vt.insert(d.vt.end(), p.begin(), p.end());
-    std::vector<detail::VirtualTriangle>().swap(p);
-  }
-  d.setup.virtual_triangles = d.vt.size();
+  for (const auto& p : per) d.setup.virtual_triangles += p.size();
 
   // Dependents: x3 depends on v when v is a mesh neighbour of x3 or a base
   // vertex of one of x3's virtual triangles. Each (v, x3) entry lists the
@@ -317,11 +318,13 @@ FastMarching::FastMarching(const TriangleMesh& mesh, const MetricField& metric)
   };
   for (const cv::Vec3i& t : T) addEdges(t);
   for (const cv::Vec3i& t : d.mesh.stencilTriangles()) addEdges(t);
+  using detail::kVIsFirst;
   for (int x3 = 0; x3 < nv; ++x3) {
-    for (int i = d.vt_offset[x3]; i < d.vt_offset[x3 + 1]; ++i) {
-      entry(d.vt[i].a, x3).vts.push_back(i);
-      entry(d.vt[i].b, x3).vts.push_back(i);
+    for (const detail::VirtualTriangle& t : per[x3]) {
+      entry(t.a, x3).vts.push_back(t.b | kVIsFirst);
+      entry(t.b, x3).vts.push_back(t.a);
     }
+    std::vector<detail::VirtualTriangle>().swap(per[x3]);
   }
   d.dep_offset.assign(nv + 1, 0);
   for (int v = 0; v < nv; ++v) d.dep_offset[v + 1] = d.dep_offset[v] + static_cast<int>(deps[v].size());
@@ -478,7 +481,7 @@ FastMarchingSummary FastMarching::solve(const FastMarchingOptions& options) {
     if (d0 < d.dist[v]) {
       d.dist[v] = d0;
       d.state[v] = detail::kTrial;
-      d.heap.push(v, d.dist);
+      d.heap.push(v, d.dist[v]);
     }
   }
   if (summary.sources == 0) throw InvalidArgument("fast marching: every source lies where the metric is undefined");
@@ -492,8 +495,10 @@ FastMarchingSummary FastMarching::solve(const FastMarchingOptions& options) {
 
   std::vector<double>& D = d.dist;
   std::vector<uint8_t>& S = d.state;
+  const cv::Point2d* XP = d.mesh.vertices().data();
+  const cv::Vec3d* GP = d.g.data();
   while (!d.heap.empty()) {
-    const int v = d.heap.pop(D);
+    const int v = d.heap.pop();
     if (D[v] > options.max_distance) {
       summary.reason = StopReason::MaxDistance;
       break;
@@ -512,14 +517,18 @@ FastMarchingSummary FastMarching::solve(const FastMarchingOptions& options) {
       double best = std::min(D[x3], Dv + d.dep[i].edge);
       // Only the triangles with v as a base vertex can improve x3 now.
       for (int j = d.dep_vt_offset[i]; j < d.dep_vt_offset[i + 1]; ++j) {
-        const detail::VirtualTriangle& t = d.vt[d.dep_vt[j]];
-        if (S[t.a == v ? t.b : t.a] != detail::kAccepted) continue;
-        best = std::min(best, detail::triangleUpdate(t, D[t.a], D[t.b]));
+        const int code = d.dep_vt[j];
+        const int other = code & (detail::kVIsFirst - 1);
+        if (S[other] != detail::kAccepted) continue;
+        const double u = (code & detail::kVIsFirst)
+                             ? detail::triangleUpdate(XP, GP, x3, v, other, Dv, D[other])
+                             : detail::triangleUpdate(XP, GP, x3, other, v, D[other], Dv);
+        best = std::min(best, u);
       }
       if (best < D[x3]) {
         D[x3] = best;
         S[x3] = detail::kTrial;
-        d.heap.push(x3, D);
+        d.heap.push(x3, best);
       }
     }
   }
