@@ -18,6 +18,14 @@ include(GoogleTest)
 gtest_discover_tests(catageo_tests DISCOVERY_TIMEOUT 60)
 
 if(CATAGEO_BUILD_TOOLS)
+  add_executable(catageo_cli_tests test_cli.cpp)
+  target_link_libraries(catageo_cli_tests PRIVATE catageo::catageo opencv_imgcodecs opencv_imgproc
+    GTest::gtest GTest::gtest_main)
+  target_compile_definitions(catageo_cli_tests PRIVATE
+    CATAGEO_CLI="$<TARGET_FILE:catageo_cli>"
+    CATAGEO_SAMPLE_DATA="${PROJECT_SOURCE_DIR}/data")
+  add_dependencies(catageo_cli_tests catageo_cli)
+  gtest_discover_tests(catageo_cli_tests DISCOVERY_TIMEOUT 60)
   add_test(NAME cli_camera COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/cli/test_camera_cli.sh
     $<TARGET_FILE:catageo_cli> ${CMAKE_CURRENT_SOURCE_DIR}/data)
 endif()

@@ -6,6 +6,7 @@ add_executable(catageo_cli
   main.cpp
   cli_common.cpp
   cmd_camera.cpp
+  cmd_distance.cpp
 )
 set_target_properties(catageo_cli PROPERTIES OUTPUT_NAME catageo)
 target_link_libraries(catageo_cli PRIVATE catageo::catageo CLI11::CLI11 nlohmann_json::nlohmann_json)

@@ -9,5 +9,6 @@
 namespace catageo::cli {
 
 void addCameraCommand(CLI::App& app, int& exit_code);
+void addDistanceCommand(CLI::App& app, int& exit_code);
 
 }  // namespace catageo::cli

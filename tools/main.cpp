@@ -17,6 +17,7 @@ int main(int argc, char** argv) {
   // Each subcommand's callback runs its action and stores the exit code.
   int exit_code = kOk;
   addCameraCommand(app, exit_code);
+  addDistanceCommand(app, exit_code);
 
   try {
     app.parse(argc, argv);

@@ -2,7 +2,10 @@
 #include <catageo/error.hpp>
 #include <catageo/io.hpp>
 
+#include <opencv2/imgcodecs.hpp>
+
 #include <cerrno>
+#include <iostream>
 #include <cstring>
 #include <fstream>
 #include <sstream>
@@ -72,12 +75,67 @@ void writeFileAtomically(const std::string& path, const std::string& content, bo
 }
 
 std::string readFile(const std::string& path) {
+  if (path == "-") {
+    std::ostringstream ss;
+    ss << std::cin.rdbuf();
+    return ss.str();
+  }
+  struct stat st {};
+  if (::stat(path.c_str(), &st) == 0 && S_ISDIR(st.st_mode))
+    throw IoError(path, IoError::Operation::Read, "is a directory");
   std::ifstream in(path, std::ios::binary);
   if (!in) throw IoError(path, IoError::Operation::Read, std::string("cannot open: ") + sysError());
   std::ostringstream ss;
   ss << in.rdbuf();
   if (in.bad()) throw IoError(path, IoError::Operation::Read, "read failed");
   return ss.str();
+}
+
+cv::Mat readImage(const std::string& path, int flags) {
+  const std::string bytes = readFile(path);
+  if (bytes.empty()) throw DataError(path, "", "empty file, not an image");
+  cv::Mat img;
+  try {
+    img = cv::imdecode(cv::Mat(1, static_cast<int>(bytes.size()), CV_8U, const_cast<char*>(bytes.data())), flags);
+  } catch (const cv::Exception& e) {
+    throw DataError(path, "", "cannot decode the image: " + e.err);
+  }
+  if (img.empty()) throw DataError(path, "", "not an image OpenCV can decode (or truncated)");
+  return img;
+}
+
+cv::Mat readMask(const std::string& path) {
+  const cv::Mat m = readImage(path, cv::IMREAD_UNCHANGED);
+  if (m.depth() != CV_8U || m.channels() != 1)
+    throw DataError(path, "", "a mask must be an 8-bit single-channel image (255 = free), got " +
+                                  std::to_string(m.channels()) + " channel(s) of depth " +
+                                  (m.depth() == CV_8U ? std::string("8U") : std::string("other than 8U")));
+  return m;
+}
+
+void writeImage(const std::string& path, const cv::Mat& image, bool overwrite, const std::string& format) {
+  std::string ext = format;
+  if (ext.empty()) {
+    const auto dot = path.find_last_of('.');
+    const auto slash = path.find_last_of('/');
+    if (dot == std::string::npos || (slash != std::string::npos && dot < slash))
+      throw InvalidArgument(path + ": no file extension to choose an image format from");
+    ext = path.substr(dot);
+  }
+  std::vector<uchar> buffer;
+  try {
+    if (!cv::imencode(ext, image, buffer)) throw InvalidArgument(path + ": cannot encode as " + ext);
+  } catch (const cv::Exception& e) {
+    throw InvalidArgument(path + ": cannot encode as " + ext + ": " + e.err);
+  }
+  const std::string bytes(buffer.begin(), buffer.end());
+  if (path == "-") {
+    std::cout.write(bytes.data(), static_cast<std::streamsize>(bytes.size()));
+    std::cout.flush();
+    if (!std::cout) throw IoError(path, IoError::Operation::Write, "write to stdout failed");
+    return;
+  }
+  writeFileAtomically(path, bytes, overwrite);
 }
 
 }  // namespace catageo

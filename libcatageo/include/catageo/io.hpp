@@ -6,6 +6,8 @@
 
 #include <catageo/export.hpp>
 
+#include <opencv2/core.hpp>
+
 #include <string>
 
 namespace catageo {
@@ -15,7 +17,22 @@ namespace catageo {
 CATAGEO_EXPORT void writeFileAtomically(const std::string& path, const std::string& content,
                                         bool overwrite = true);
 
-/// Reads a whole file. Throws IoError naming the path.
+/// Reads a whole file ("-" reads stdin). Throws IoError naming the path.
 CATAGEO_EXPORT std::string readFile(const std::string& path);
+
+/// Reads an image with OpenCV (cv::IMREAD_* flags; "-" reads stdin).
+/// Throws IoError when the file cannot be read and DataError when it is not
+/// an image OpenCV can decode.
+CATAGEO_EXPORT cv::Mat readImage(const std::string& path, int flags);
+
+/// Reads a free-space mask: an 8-bit single-channel image (grey or colour
+/// images are refused), non-zero = free. Throws DataError otherwise.
+CATAGEO_EXPORT cv::Mat readMask(const std::string& path);
+
+/// Encodes an image in the format of the path's extension (".png",
+/// ".tiff", ...; `format` overrides it, e.g. for "-" = stdout) and writes it
+/// atomically. Throws IoError, or InvalidArgument for an unknown format.
+CATAGEO_EXPORT void writeImage(const std::string& path, const cv::Mat& image, bool overwrite = true,
+                               const std::string& format = "");
 
 }  // namespace catageo

@@ -1,0 +1,170 @@
+// SPDX-License-Identifier: GPL-3.0-or-later
+//
+// Fast-marching speed: one solve on the 800x600 pixel grid and on CGAL
+// meshes, vertices per second and the error of the solve, with one
+// scikit-fmm solve on the same grid timed in the same run as a reference
+// (when Python has scikit-fmm).
+//
+//   build/bench/catageo_bench_eikonal --benchmark_repetitions=5
+#include "accuracy.hpp"
+
+#include <catageo/calibration.hpp>
+#include <catageo/eikonal.hpp>
+
+#include <benchmark/benchmark.h>
+
+#include <algorithm>
+#include <cstdio>
+#include <iostream>
+#include <memory>
+#include <map>
+#include <string>
+
+using namespace catageo;
+
+namespace {
+
+const std::string kCalib = std::string(CATAGEO_SAMPLE_DATA) + "/calib/";
+
+struct Case {
+  UnifiedCamera camera;
+  TriangleMesh mesh;
+  std::unique_ptr<FastMarching> solver;
+};
+
+// Meshes and solvers are set up once per case, outside the timing.
+Case& sphereCase(const std::string& calib, bool whole_image) {
+  static std::map<std::string, std::unique_ptr<Case>> cases;
+  const std::string key = calib + (whole_image ? "/whole" : "/annulus");
+  auto& c = cases[key];
+  if (!c) {
+    const UnifiedCamera cam = readCalibration(kCalib + calib);
+    TriangleMesh mesh = whole_image ? gridMesh(cam.imageSize()) : gridMesh(cam.imageSize(), cam.domainMask());
+    c = std::make_unique<Case>(Case{cam, std::move(mesh), nullptr});
+    c->solver = std::make_unique<FastMarching>(c->mesh, MetricField::sphere(cam));
+  }
+  return *c;
+}
+
+void solveAndReport(benchmark::State& state, Case& c, const cv::Point2d& source,
+                    const std::function<double(const cv::Point2d&)>& exact,
+                    const std::function<bool(const cv::Point2d&)>& include) {
+  c.solver->clearSources();
+  c.solver->addSourcePoint(source);
+  FastMarchingSummary s;
+  for (auto _ : state) {
+    s = c.solver->solve();
+    benchmark::DoNotOptimize(c.solver->distances().data());
+  }
+  state.counters["vertices"] = static_cast<double>(s.accepted);
+  state.counters["vertices/s"] =
+      benchmark::Counter(static_cast<double>(s.accepted), benchmark::Counter::kIsIterationInvariantRate);
+  const auto st = accuracy::compare(c.mesh, c.solver->distances(), exact, {source}, 3.0, include, 11);
+  state.counters["mean_err_%"] = 100.0 * st.mean_relative;
+  state.counters["max_err_%"] = 100.0 * st.max_relative;
+}
+
+void BM_SphereGrid(benchmark::State& state, const std::string& calib, bool whole) {
+  Case& c = sphereCase(calib, whole);
+  const cv::Point2d source(500.0, 300.0);
+  solveAndReport(
+      state, c, source, [&](const cv::Point2d& u) { return sphereAngle(c.camera, source, u); },
+      [&](const cv::Point2d& u) { return c.camera.inMirror(u) && accuracy::greatCircleInside(c.camera, source, u); });
+}
+
+void BM_FloorGrid(benchmark::State& state, const std::string& calib) {
+  static std::unique_ptr<Case> c;
+  const UnifiedCamera cam = readCalibration(kCalib + calib);
+  const FloorPlane floor = FloorPlane::of(cam, 5.0);
+  if (!c) {
+    c = std::make_unique<Case>(Case{cam, gridMesh(cam.imageSize(), cam.domainMask()), nullptr});
+    c->solver = std::make_unique<FastMarching>(c->mesh, MetricField::floor(cam, floor));
+  }
+  const cv::Point2d source(500.0, 300.0);
+  solveAndReport(
+      state, *c, source, [&](const cv::Point2d& u) { return floorDistance(cam, floor, source, u); },
+      [&](const cv::Point2d& u) { return accuracy::floorSegmentInside(cam, floor, source, u); });
+}
+
+void BM_SphereCdt(benchmark::State& state, const std::string& calib) {
+  static std::map<int64_t, std::unique_ptr<Case>> cases;
+  auto& c = cases[state.range(0)];
+  const UnifiedCamera cam = readCalibration(kCalib + calib);
+  if (!c) {
+    CdtOptions o;
+    o.max_edge = static_cast<double>(state.range(0));
+    c = std::make_unique<Case>(Case{cam, meshAnnulus(cam, o), nullptr});
+    c->solver = std::make_unique<FastMarching>(c->mesh, MetricField::sphere(cam));
+  }
+  const cv::Point2d source(500.0, 300.0);
+  solveAndReport(
+      state, *c, source, [&](const cv::Point2d& u) { return sphereAngle(cam, source, u); },
+      [&](const cv::Point2d& u) { return accuracy::greatCircleInside(cam, source, u); });
+}
+
+void BM_SetupSphereGrid(benchmark::State& state) {
+  const UnifiedCamera cam = readCalibration(kCalib + "hyperbolic_800x600.yaml");
+  const TriangleMesh mesh = gridMesh(cam.imageSize());
+  const MetricField Gs = MetricField::sphere(cam);
+  for (auto _ : state) {
+    FastMarching fm(mesh, Gs);
+    benchmark::DoNotOptimize(&fm);
+  }
+  state.counters["vertices"] = static_cast<double>(mesh.vertexCount());
+}
+
+// One scikit-fmm solve (isotropic, first order, 4-neighbour) on an 800x600
+// grid, median of 5, in milliseconds; NaN when it is not installed.
+double scikitFmmMilliseconds() {
+  const char* script =
+      "python3 -c \"import time,numpy as np,skfmm\n"
+      "phi=np.ones((600,800)); phi[300,500]=-1\n"
+      "ts=[]\n"
+      "for i in range(5):\n"
+      "  t=time.perf_counter(); skfmm.distance(phi,order=1); ts.append(time.perf_counter()-t)\n"
+      "print(sorted(ts)[2]*1e3)\" 2>/dev/null";
+  FILE* p = popen(script, "r");
+  if (!p) return NAN;
+  double ms = NAN;
+  if (std::fscanf(p, "%lf", &ms) != 1) ms = NAN;
+  pclose(p);
+  return ms;
+}
+
+}  // namespace
+
+BENCHMARK_CAPTURE(BM_SphereGrid, hyperbolic_whole_800x600, "hyperbolic_800x600.yaml", true)
+    ->Unit(benchmark::kMillisecond);
+BENCHMARK_CAPTURE(BM_SphereGrid, hyperbolic_annulus, "hyperbolic_800x600.yaml", false)
+    ->Unit(benchmark::kMillisecond);
+BENCHMARK_CAPTURE(BM_SphereGrid, parabolic_annulus, "parabolic_800x600.yaml", false)
+    ->Unit(benchmark::kMillisecond);
+BENCHMARK_CAPTURE(BM_FloorGrid, hyperbolic_annulus_5m, "hyperbolic_800x600.yaml")->Unit(benchmark::kMillisecond);
+BENCHMARK_CAPTURE(BM_SphereCdt, hyperbolic_annulus, "hyperbolic_800x600.yaml")
+    ->Arg(8)->Arg(4)->Arg(2)->Unit(benchmark::kMillisecond);
+BENCHMARK(BM_SetupSphereGrid)->Unit(benchmark::kMillisecond);
+
+int main(int argc, char** argv) {
+  benchmark::Initialize(&argc, argv);
+  if (benchmark::ReportUnrecognizedArguments(argc, argv)) return 1;
+  benchmark::RunSpecifiedBenchmarks();
+  benchmark::Shutdown();
+  // The reference ratio, both timed here as medians of 5.
+  Case& c = sphereCase("hyperbolic_800x600.yaml", true);
+  c.solver->clearSources();
+  c.solver->addSourcePoint({500.0, 300.0});
+  std::vector<double> ours;
+  for (int i = 0; i < 5; ++i) ours.push_back(c.solver->solve().seconds * 1e3);
+  std::sort(ours.begin(), ours.end());
+  const double ms = scikitFmmMilliseconds();
+  std::cout << "\ncatageo: sphere-metric solve on the whole 800x600 grid (" << c.mesh.vertexCount()
+            << " vertices): " << ours[2] << " ms, " << c.mesh.vertexCount() / ours[2] / 1e3
+            << " M vertices/s (median of 5)\n";
+  if (std::isnan(ms)) {
+    std::cout << "scikit-fmm reference: not installed (pip install scikit-fmm numpy)\n";
+  } else {
+    std::cout << "scikit-fmm reference: isotropic first-order solve on 800x600: " << ms
+              << " ms (median of 5); ratio catageo / scikit-fmm = " << ours[2] / ms << "\n";
+  }
+  return 0;
+}

@@ -1,0 +1,152 @@
+// SPDX-License-Identifier: GPL-3.0-or-later
+//
+// The catageo binary end to end: its outputs against exact values, its exit
+// codes and messages, and that failures leave no file behind.
+#include <catageo/calibration.hpp>
+#include <catageo/io.hpp>
+#include <catageo/metric.hpp>
+
+#include <gtest/gtest.h>
+#include <opencv2/imgcodecs.hpp>
+#include <opencv2/imgproc.hpp>
+
+#include <sys/wait.h>
+
+#include <cmath>
+#include <cstdlib>
+#include <filesystem>
+#include <fstream>
+#include <sstream>
+
+namespace fs = std::filesystem;
+using namespace catageo;
+
+namespace {
+
+const std::string kBinary = CATAGEO_CLI;
+const std::string kSamples = CATAGEO_SAMPLE_DATA;
+const std::string kHyperbolic = kSamples + "/calib/hyperbolic_800x600.yaml";
+
+struct Outcome {
+  int code;
+  std::string out, err;
+};
+
+class Cli : public ::testing::Test {
+ protected:
+  void SetUp() override {
+    dir_ = fs::temp_directory_path() / ("catageo_cli_" + std::to_string(::getpid()) + "_" +
+                                        ::testing::UnitTest::GetInstance()->current_test_info()->name());
+    fs::create_directories(dir_);
+  }
+  void TearDown() override { fs::remove_all(dir_); }
+
+  std::string path(const std::string& name) const { return (dir_ / name).string(); }
+
+  Outcome run(const std::string& args) const {
+    const std::string out = path("stdout.txt"), err = path("stderr.txt");
+    const int status = std::system((kBinary + " " + args + " >" + out + " 2>" + err + " </dev/null").c_str());
+    auto slurp = [](const std::string& p) {
+      std::ifstream in(p);
+      std::stringstream ss;
+      ss << in.rdbuf();
+      return ss.str();
+    };
+    return {WIFEXITED(status) ? WEXITSTATUS(status) : -1, slurp(out), slurp(err)};
+  }
+
+  fs::path dir_;
+};
+
+}  // namespace
+
+TEST_F(Cli, VersionAndHelp) {
+  const Outcome v = run("--version");
+  EXPECT_EQ(v.code, 0);
+  EXPECT_NE(v.out.find("catageo 0."), std::string::npos);
+  const Outcome h = run("distance --help");
+  EXPECT_EQ(h.code, 0);
+  EXPECT_NE(h.out.find("--metric"), std::string::npos);
+  EXPECT_EQ(run("no-such-command").code, 64);
+  EXPECT_EQ(run("").code, 64);
+}
+
+TEST_F(Cli, SphereDistanceFromAPointIsTheGreatCircleAngle) {
+  const Outcome r = run("distance --calib " + kHyperbolic + " --source 500,300 -o " + path("d.tiff") + " --json -q");
+  ASSERT_EQ(r.code, 0) << r.err;
+  EXPECT_NE(r.out.find("\"stop_reason\": \"exhausted\""), std::string::npos) << r.out;
+  const cv::Mat D = cv::imread(path("d.tiff"), cv::IMREAD_UNCHANGED);
+  ASSERT_EQ(D.type(), CV_32F);
+  ASSERT_EQ(D.size(), cv::Size(800, 600));
+  const UnifiedCamera cam = readCalibration(kHyperbolic);
+  for (const cv::Point p : {cv::Point(600, 350), cv::Point(450, 150), cv::Point(520, 480)}) {
+    const double exact = sphereAngle(cam, {500, 300}, p);
+    EXPECT_NEAR(D.at<float>(p), exact, 0.02 * exact) << p;
+  }
+  EXPECT_TRUE(std::isnan(D.at<float>(300, 400)));  // the blind spot
+  EXPECT_TRUE(std::isnan(D.at<float>(5, 5)));      // beyond the rim
+  EXPECT_TRUE(r.err.empty()) << "-q prints nothing: " << r.err;
+}
+
+TEST_F(Cli, FloorDistanceIsInMetres) {
+  const Outcome r = run("distance --calib " + kHyperbolic + " --metric floor --mesh cdt --max-edge 3 --source 500,300 -o " +
+                    path("f.tiff") + " -q");
+  ASSERT_EQ(r.code, 0) << r.err;
+  const cv::Mat D = cv::imread(path("f.tiff"), cv::IMREAD_UNCHANGED);
+  const UnifiedCamera cam = readCalibration(kHyperbolic);
+  const FloorPlane floor = FloorPlane::of(cam);
+  const double exact = floorDistance(cam, floor, {500, 300}, {560, 340});
+  EXPECT_NEAR(D.at<float>(340, 560), exact, 0.03 * exact);
+}
+
+TEST_F(Cli, MaskGivesTheDistanceTransformInsideTheFreeSpace) {
+  // A free disc of radius 60 px: the Euclidean distance to its boundary.
+  cv::Mat mask(600, 800, CV_8U, cv::Scalar(0));
+  cv::circle(mask, {550, 300}, 60, cv::Scalar(255), -1);
+  ASSERT_TRUE(cv::imwrite(path("mask.png"), mask));
+  const Outcome r = run("distance --calib " + kHyperbolic + " --metric euclidean --mask " + path("mask.png") + " -o " +
+                    path("dt.tiff") + " -q");
+  ASSERT_EQ(r.code, 0) << r.err;
+  const cv::Mat D = cv::imread(path("dt.tiff"), cv::IMREAD_UNCHANGED);
+  EXPECT_NEAR(D.at<float>(300, 550), 60.0, 1.5);
+  EXPECT_NEAR(D.at<float>(300, 580), 30.0, 1.5);
+  EXPECT_TRUE(std::isnan(D.at<float>(300, 700)));
+}
+
+TEST_F(Cli, ErrorsHaveTheirCodesAndLeaveNoFile) {
+  const std::string out = path("never.tiff");
+  Outcome r = run("distance --calib " + kHyperbolic + " --source 10,10 -o " + out);
+  EXPECT_EQ(r.code, 64);
+  EXPECT_NE(r.err.find("--source 10,10"), std::string::npos) << r.err;
+  r = run("distance --calib " + kHyperbolic + " -o " + out);
+  EXPECT_EQ(r.code, 64);
+  r = run("distance --calib " + path("missing.yaml") + " --source 500,300 -o " + out);
+  EXPECT_EQ(r.code, 66);
+  EXPECT_NE(r.err.find("missing.yaml"), std::string::npos);
+  std::ofstream(path("text.png")) << "not a png";
+  r = run("distance --calib " + kHyperbolic + " --mask " + path("text.png") + " -o " + out);
+  EXPECT_EQ(r.code, 65);
+  EXPECT_NE(r.err.find("text.png"), std::string::npos) << r.err;
+  cv::imwrite(path("small.png"), cv::Mat(10, 10, CV_8U, cv::Scalar(255)));
+  r = run("distance --calib " + kHyperbolic + " --mask " + path("small.png") + " -o " + out);
+  EXPECT_EQ(r.code, 65);
+  EXPECT_NE(r.err.find("10x10"), std::string::npos) << r.err;
+  r = run("distance --calib " + kHyperbolic + " --source 500,300 -o " + path("no/such/dir/d.tiff"));
+  EXPECT_EQ(r.code, 73);
+  EXPECT_FALSE(fs::exists(out));
+  // Nothing but the test's own files in the folder: no temporary left over.
+  for (const auto& e : fs::directory_iterator(dir_))
+    EXPECT_EQ(e.path().filename().string().find(".tmp-"), std::string::npos) << e.path();
+}
+
+TEST_F(Cli, ExistingOutputIsKeptWithoutOverwrite) {
+  const std::string out = path("d.tiff");
+  writeFileAtomically(out, "precious");
+  Outcome r = run("distance --calib " + kHyperbolic + " --source 500,300 -o " + out);
+  EXPECT_EQ(r.code, 73);
+  EXPECT_NE(r.err.find("--overwrite"), std::string::npos) << r.err;
+  EXPECT_EQ(readFile(out), "precious");
+  r = run("distance --calib " + kHyperbolic + " --source 500,300 -o " + out + " --overwrite -q");
+  EXPECT_EQ(r.code, 0) << r.err;
+  EXPECT_NE(readFile(out), "precious");
+}
