@@ -7,6 +7,7 @@ add_library(catageo SHARED
   src/mesh.cpp
   src/mesh_cdt.cpp
   src/eikonal.cpp
+  src/freespace.cpp
   src/io.cpp
 )
 add_library(catageo::catageo ALIAS catageo)

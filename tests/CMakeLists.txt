@@ -8,6 +8,7 @@ add_executable(catageo_tests
   test_metric.cpp
   test_mesh.cpp
   test_eikonal.cpp
+  test_freespace.cpp
 )
 target_link_libraries(catageo_tests PRIVATE catageo::catageo opencv_ccalib opencv_calib3d
   GTest::gtest GTest::gtest_main)

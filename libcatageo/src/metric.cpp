@@ -263,7 +263,8 @@ MetricField MetricField::fromFunction(Function f) {
 }
 
 MetricField MetricField::colour(cv::InputArray image, const ColourMetricOptions& o) {
-  return fromSamples(colourMetricFromTensor(structureTensor(image, o.tensor), o.epsilon, o.scale));
+  return fromSamples(
+      colourMetricFromTensor(structureTensor(image, o.tensor), o.epsilon, o.scale, o.max_anisotropy));
 }
 
 MetricField MetricField::hybrid(const UnifiedCamera& camera, cv::InputArray image, double lambda,
@@ -349,7 +350,11 @@ cv::Mat structureTensor(cv::InputArray image, const StructureTensorOptions& o) {
   return out;
 }
 
-cv::Mat colourMetricFromTensor(cv::InputArray tensor, double epsilon, double scale) {
+cv::Mat colourMetricFromTensor(cv::InputArray tensor, double epsilon, double scale,
+                               double max_anisotropy) {
+  if (!(max_anisotropy == 0.0 || max_anisotropy >= 1.0) || !std::isfinite(max_anisotropy))
+    throw InvalidArgument("colour metric: max_anisotropy must be 0 (none) or >= 1");
+  const double floor_share = max_anisotropy > 0.0 ? 1.0 / (max_anisotropy * max_anisotropy) : 0.0;
   if (!(epsilon > 0.0) || !std::isfinite(epsilon))
     throw InvalidArgument("colour metric: epsilon must be > 0");
   if (!(scale >= 0.0) || !std::isfinite(scale))
@@ -374,7 +379,8 @@ cv::Mat colourMetricFromTensor(cv::InputArray tensor, double epsilon, double sca
         vy = 0.0;
       }
       const double k = scale * k1;
-      g[x] = cv::Vec3d(k * vx * vx + epsilon, k * vx * vy, k * vy * vy + epsilon);
+      const double iso = std::max(epsilon, k * floor_share);
+      g[x] = cv::Vec3d(k * vx * vx + iso, k * vx * vy, k * vy * vy + iso);
     }
   }
   return out;

@@ -7,7 +7,7 @@
 //   euclidean  G = I                       (lengths in pixels)
 //   sphere     Gs = J^T J, J = ds/du       (lengths in radians of view angle)
 //   floor      Gf = J^T J, J = dX/du       (lengths in metres on the floor)
-//   colour     Gc = k1 v1 v1^T + eps I     (Di Zenzo structure tensor)
+//   colour     Gc = k1 v1 v1^T + eps I     (Di Zenzo structure tensor, anisotropy bounded)
 //   hybrid     Gs + lambda T
 //   speed      G / W^2                     (Fast Marching Square)
 //
@@ -37,11 +37,16 @@ struct StructureTensorOptions {
   double integration_sigma = 1.5;  ///< K_rho smoothing scale [px]; 0 = none
 };
 
-/// Parameters of the colour metric Gc = k1 v1 v1^T + eps I.
+/// Parameters of the colour metric Gc = k1 v1 v1^T + max(eps, k1 / a^2) I.
 struct ColourMetricOptions {
   StructureTensorOptions tensor;
   double epsilon = 1e-4;  ///< isotropic floor, keeps Gc positive definite
   double scale = 1.0;     ///< multiplies k1 (the cost of crossing an edge)
+  /// Largest anisotropy a (ratio of the costs across and along an edge);
+  /// 0 = no bound (eps alone, the paper's k1 v1 v1^T). The paper's metric is
+  /// degenerate: at large ratios a first-order fast marching leaks along
+  /// strong edges, so bounding a makes the isotropic part grow with k1.
+  double max_anisotropy = 0.0;
 };
 
 /// A field of 2x2 SPD tensors over the image plane.
@@ -98,9 +103,10 @@ class CATAGEO_EXPORT MetricField {
 CATAGEO_EXPORT cv::Mat structureTensor(cv::InputArray image,
                                        const StructureTensorOptions& options = {});
 
-/// Gc = scale k1 v1 v1^T + eps I from a structure tensor (CV_64FC3).
+/// Gc = scale k1 v1 v1^T + max(eps, scale k1 / a^2) I from a structure
+/// tensor (CV_64FC3); a = max_anisotropy, 0 = no bound.
 CATAGEO_EXPORT cv::Mat colourMetricFromTensor(cv::InputArray tensor, double epsilon,
-                                              double scale = 1.0);
+                                              double scale = 1.0, double max_anisotropy = 0.0);
 
 /// The metric length of a polyline (N x 2 points in pixels, or a
 /// std::vector<cv::Point2d>), integrated with 3-point Gauss–Legendre on
