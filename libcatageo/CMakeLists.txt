@@ -8,6 +8,8 @@ add_library(catageo SHARED
   src/mesh_cdt.cpp
   src/eikonal.cpp
   src/freespace.cpp
+  src/planning.cpp
+  src/views.cpp
   src/io.cpp
 )
 add_library(catageo::catageo ALIAS catageo)

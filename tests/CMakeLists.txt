@@ -9,6 +9,8 @@ add_executable(catageo_tests
   test_mesh.cpp
   test_eikonal.cpp
   test_freespace.cpp
+  test_planning.cpp
+  test_views.cpp
 )
 target_link_libraries(catageo_tests PRIVATE catageo::catageo opencv_ccalib opencv_calib3d
   GTest::gtest GTest::gtest_main)

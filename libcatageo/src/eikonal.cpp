@@ -134,7 +134,9 @@ struct FastMarchingData {
   std::vector<cv::Point2d> source_points;
   std::vector<double> dist;
   std::vector<uint8_t> state;
-  std::vector<uint8_t> is_source;
+  std::vector<uint8_t> is_source;         // initialised by any source
+  std::vector<uint8_t> is_vertex_source;  // by addSourceVertex or addBoundarySources
+  std::vector<int> vertex_sources;
   std::vector<cv::Vec2d> grad;  // per-vertex gradient of the last solution
   VertexHeap heap;
   bool solved = false;
@@ -343,6 +345,7 @@ FastMarching::FastMarching(const TriangleMesh& mesh, const MetricField& metric)
   d.dist.assign(nv, kInf);
   d.state.assign(nv, detail::kFar);
   d.is_source.assign(nv, 0);
+  d.is_vertex_source.assign(nv, 0);
   d.setup.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
 }
 
@@ -356,6 +359,7 @@ const FastMarchingSetup& FastMarching::setup() const { return d_->setup; }
 void FastMarching::clearSources() {
   d_->source_vertices.clear();
   d_->source_points.clear();
+  d_->vertex_sources.clear();
   d_->solved = false;
 }
 
@@ -365,6 +369,7 @@ void FastMarching::addSourceVertex(int v, double d0) {
   if (!(d0 >= 0.0) || !std::isfinite(d0))
     throw InvalidArgument("fast marching: a source's initial distance must be finite and >= 0");
   d_->source_vertices.emplace_back(v, d0);
+  d_->vertex_sources.push_back(v);
   d_->solved = false;
 }
 
@@ -457,7 +462,10 @@ void FastMarching::addSourcePolyline(cv::InputArray polyline) {
 
 void FastMarching::addBoundarySources() {
   const std::vector<int> b = d_->mesh.boundaryVertices();
-  for (int v : b) d_->source_vertices.emplace_back(v, 0.0);
+  for (int v : b) {
+    d_->source_vertices.emplace_back(v, 0.0);
+    d_->vertex_sources.push_back(v);
+  }
   d_->solved = false;
 }
 
@@ -470,6 +478,8 @@ FastMarchingSummary FastMarching::solve(const FastMarchingOptions& options) {
   std::fill(d.dist.begin(), d.dist.end(), kInf);
   for (int v = 0; v < nv; ++v) d.state[v] = d.valid[v] ? detail::kFar : detail::kInvalid;
   std::fill(d.is_source.begin(), d.is_source.end(), 0);
+  std::fill(d.is_vertex_source.begin(), d.is_vertex_source.end(), 0);
+  for (int v : d.vertex_sources) d.is_vertex_source[v] = 1;
   d.heap.reset(nv);
 
   FastMarchingSummary summary;
@@ -599,13 +609,21 @@ std::vector<cv::Point2d> FastMarching::backtrack(const cv::Point2d& start,
     dir = m / n;
     return true;
   };
+  // Vertex and boundary sources end the path when it reaches their
+  // triangles; a point source when the path is within 2 px of it (the
+  // vertices it seeds carry exact local distances, so the descent goes on
+  // through them).
   auto touchesSource = [&](int tri) {
-    return d.is_source[T[tri][0]] || d.is_source[T[tri][1]] || d.is_source[T[tri][2]];
+    return d.is_vertex_source[T[tri][0]] || d.is_vertex_source[T[tri][1]] || d.is_vertex_source[T[tri][2]];
+  };
+  auto nearPointSource = [&](const cv::Point2d& p) {
+    for (const cv::Point2d& s : d.source_points)
+      if (std::hypot(s.x - p.x, s.y - p.y) <= std::max(2.0, 4.0 * o.step)) return true;
+    return false;
   };
   auto finish = [&](std::vector<cv::Point2d>& path, int tri) {
     const cv::Point2d p = path.back();
-    if (!d.source_points.empty()) {
-      // The nearest point source among those seeding this triangle.
+    if (tri < 0) {  // at a point source: end exactly on the nearest one
       double best = kInf;
       cv::Point2d end = p;
       for (const cv::Point2d& s : d.source_points) {
@@ -615,15 +633,13 @@ std::vector<cv::Point2d> FastMarching::backtrack(const cv::Point2d& start,
           end = s;
         }
       }
-      if (best < 4.0 * std::sqrt(2.0 * d.mesh.area(tri)) + 2.0) {
-        path.push_back(end);
-        return;
-      }
+      path.push_back(end);
+      return;
     }
     int v = T[tri][0];
     for (int k = 1; k < 3; ++k)
       if (d.dist[T[tri][k]] < d.dist[v]) v = T[tri][k];
-    if (d.is_source[v]) path.push_back(X[v]);
+    path.push_back(X[v]);
   };
 
   std::ostringstream where;
@@ -634,7 +650,11 @@ std::vector<cv::Point2d> FastMarching::backtrack(const cv::Point2d& start,
   if (!direction(start, k1, tri)) {
     const MeshLocation loc = d.mesh.locate(start);
     if (!loc.inside()) throw GeodesicError("backtrack: the start " + where.str() + " is outside the mesh");
-    if (touchesSource(loc.triangle)) {  // on a source already
+    if (nearPointSource(start)) {  // on a source already
+      finish(path, -1);
+      return path;
+    }
+    if (touchesSource(loc.triangle)) {
       finish(path, loc.triangle);
       return path;
     }
@@ -644,6 +664,10 @@ std::vector<cv::Point2d> FastMarching::backtrack(const cv::Point2d& start,
   size_t since_progress = 0;
   cv::Point2d p = start;
   for (size_t step = 0; step < o.max_steps; ++step) {
+    if (nearPointSource(p)) {
+      finish(path, -1);
+      return path;
+    }
     if (touchesSource(tri)) {
       finish(path, tri);
       return path;
@@ -670,9 +694,9 @@ std::vector<cv::Point2d> FastMarching::backtrack(const cv::Point2d& start,
         tri = tn;
       } else {
         const MeshLocation loc = d.mesh.locate(next);
-        if (loc.inside() && touchesSource(loc.triangle)) {
+        if (loc.inside() && (touchesSource(loc.triangle) || nearPointSource(next))) {
           path.push_back(next);
-          finish(path, loc.triangle);
+          finish(path, nearPointSource(next) ? -1 : loc.triangle);
           return path;
         }
       }
