@@ -7,6 +7,7 @@
 #include <catageo/metric.hpp>
 
 #include <gtest/gtest.h>
+#include <nlohmann/json.hpp>
 #include <opencv2/imgcodecs.hpp>
 #include <opencv2/imgproc.hpp>
 
@@ -149,4 +150,78 @@ TEST_F(Cli, ExistingOutputIsKeptWithoutOverwrite) {
   r = run("distance --calib " + kHyperbolic + " --source 500,300 -o " + out + " --overwrite -q");
   EXPECT_EQ(r.code, 0) << r.err;
   EXPECT_NE(readFile(out), "precious");
+}
+
+namespace {
+const std::string kScene = kSamples + "/scenes/obstacles_indoor_parabolic";
+const std::string kSceneArgs = kScene + ".png --calib " + kScene + ".yaml";
+const std::string kStartGoal = " --start 558.8,190.9 --goal 213.0,276.2";
+}  // namespace
+
+TEST_F(Cli, FreeSpaceMatchesTheLabel) {
+  const Outcome r = run("freespace " + kSceneArgs + " -o " + path("free.png") + " --distance " + path("dc.tiff") + " -q");
+  ASSERT_EQ(r.code, 0) << r.err;
+  const cv::Mat mask = cv::imread(path("free.png"), cv::IMREAD_UNCHANGED);
+  const cv::Mat label = cv::imread(kScene + "_label.png", cv::IMREAD_GRAYSCALE);
+  ASSERT_EQ(mask.type(), CV_8U);
+  const cv::Mat inter = (mask > 127) & (label > 127), uni = (mask > 127) | (label > 127);
+  EXPECT_GE(double(cv::countNonZero(inter)) / cv::countNonZero(uni), 0.95);
+  EXPECT_EQ(cv::imread(path("dc.tiff"), cv::IMREAD_UNCHANGED).type(), CV_32F);
+}
+
+TEST_F(Cli, PlanWritesAPathThatEndsOnTheGoal) {
+  const Outcome r = run("plan --mask " + kScene + "_label.png --calib " + kScene + ".yaml" + kStartGoal + " -o " +
+                        path("p.json") + " -q");
+  ASSERT_EQ(r.code, 0) << r.err;
+  const nlohmann::json j = nlohmann::json::parse(readFile(path("p.json")));
+  EXPECT_EQ(j["metric"], "floor");
+  for (const char* key : {"length_m", "length_px", "length_rad", "clearance", "clearance_m", "velocity_profile"})
+    EXPECT_TRUE(j.contains(key)) << key;
+  const auto& last = j["path"].back();
+  EXPECT_LE(std::hypot(last[0].get<double>() - 213.0, last[1].get<double>() - 276.2), 1.0);
+  EXPECT_EQ(j["velocity_profile"].size(), j["path"].size());
+  EXPECT_GT(j["clearance_m"]["min"].get<double>(), 0.0);
+}
+
+TEST_F(Cli, UnreachableGoalHasItsOwnExitCode) {
+  // The goal on the floor under the brown box: hidden, not free.
+  Outcome r = run("plan --mask " + kScene + "_label.png --calib " + kScene + ".yaml --start 558.8,190.9 --goal 543.1,299.5 -o " +
+                  path("p.json"));
+  EXPECT_EQ(r.code, 3);
+  EXPECT_NE(r.err.find("goal"), std::string::npos) << r.err;
+  EXPECT_FALSE(fs::exists(path("p.json")));
+  r = run("plan --mask " + kScene + "_label.png --calib " + kScene + ".yaml --start 399.5,299.5 --goal 213,276 -o " +
+          path("p.json"));
+  EXPECT_EQ(r.code, 3);
+  EXPECT_NE(r.err.find("blind spot"), std::string::npos) << r.err;
+}
+
+TEST_F(Cli, ViewsHaveTheRequestedSize) {
+  Outcome r = run("birdseye " + kSceneArgs + " --scale 50 --size 300x200 -o " + path("b.png") + " -q");
+  ASSERT_EQ(r.code, 0) << r.err;
+  EXPECT_EQ(cv::imread(path("b.png")).size(), cv::Size(300, 200));
+  r = run("panorama " + kSceneArgs + " --size 720x120 -o " + path("p.png") + " -q");
+  ASSERT_EQ(r.code, 0) << r.err;
+  EXPECT_EQ(cv::imread(path("p.png")).size(), cv::Size(720, 120));
+  r = run("birdseye " + kSceneArgs + " --size 0x5 -o " + path("c.png"));
+  EXPECT_EQ(r.code, 64);
+}
+
+TEST_F(Cli, RunWritesEverythingAndAReport) {
+  const Outcome r = run("run " + kSceneArgs + kStartGoal + " --outdir " + path("out") + " --json -q");
+  ASSERT_EQ(r.code, 0) << r.err;
+  for (const char* f : {"mask.png", "colour_distance.tiff", "clearance_riemannian.tiff", "clearance_euclidean.png",
+                        "potential_riemannian.png", "paths.png", "birdseye.png", "panorama.png", "path_riemannian.json",
+                        "path_euclidean.json", "report.json"})
+    EXPECT_TRUE(fs::exists(dir_ / "out" / f)) << f;
+  const std::string report = readFile(path("out/report.json"));
+  EXPECT_NE(report.find("\"riemannian_keeps_more_clearance\": true"), std::string::npos) << report;
+  EXPECT_NE(report.find("\"freespace\""), std::string::npos);
+  EXPECT_NE(r.out.find("\"comparison\""), std::string::npos);
+  // Several images: a folder each and a list.
+  const Outcome many = run("run " + kScene + ".png " + kScene + ".png --calib " + kScene + ".yaml" + kStartGoal +
+                           " --outdir " + path("many") + " -q --overwrite");
+  EXPECT_EQ(many.code, 0) << many.err;
+  EXPECT_TRUE(fs::exists(dir_ / "many" / "report.json"));
+  EXPECT_TRUE(fs::exists(dir_ / "many" / "obstacles_indoor_parabolic" / "paths.png"));
 }

@@ -2,6 +2,7 @@
 #include "cli_common.hpp"
 
 #include <catageo/error.hpp>
+#include <catageo/planning.hpp>
 
 #include <cmath>
 #include <cstdlib>
@@ -61,6 +62,9 @@ int guarded(const std::string& sub, const Action& action) {
   } catch (const catageo::IoError& e) {
     error(sub, e.what());
     return e.operation() == catageo::IoError::Operation::Read ? kNoInput : kCannotCreate;
+  } catch (const catageo::PlanningError& e) {
+    error(sub, e.what());
+    return kNoPath;
   } catch (const catageo::DataError& e) {
     error(sub, e.what());
     return kDataError;

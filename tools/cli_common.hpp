@@ -18,6 +18,7 @@ namespace catageo::cli {
 /// Exit codes (sysexits.h where one fits). Documented in docs/cli.md.
 enum Exit : int {
   kOk = 0,
+  kNoPath = 3,        // planning failed: start or goal not free, not connected, no path
   kUsage = 64,        // bad command line
   kDataError = 65,    // input data malformed (image, calibration, mask)
   kNoInput = 66,      // an input file does not exist or cannot be read

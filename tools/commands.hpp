@@ -10,5 +10,9 @@ namespace catageo::cli {
 
 void addCameraCommand(CLI::App& app, int& exit_code);
 void addDistanceCommand(CLI::App& app, int& exit_code);
+void addFreeSpaceCommand(CLI::App& app, int& exit_code);
+void addPlanCommand(CLI::App& app, int& exit_code);
+void addViewCommands(CLI::App& app, int& exit_code);  // birdseye, panorama
+void addRunCommand(CLI::App& app, int& exit_code);
 
 }  // namespace catageo::cli

@@ -9,7 +9,7 @@
 int main(int argc, char** argv) {
   using namespace catageo::cli;
   CLI::App app{"catageo: geodesics, free space and safe paths in catadioptric images.\n"
-               "Exit codes: 0 ok, 64 usage, 65 bad data, 66 no input, 70 internal error, "
+               "Exit codes: 0 ok, 3 no path, 64 usage, 65 bad data, 66 no input, 70 internal error, "
                "73 cannot create output."};
   app.set_version_flag("--version", std::string("catageo ") + CATAGEO_VERSION_STRING);
   app.require_subcommand(1, 1);
@@ -18,6 +18,10 @@ int main(int argc, char** argv) {
   int exit_code = kOk;
   addCameraCommand(app, exit_code);
   addDistanceCommand(app, exit_code);
+  addFreeSpaceCommand(app, exit_code);
+  addPlanCommand(app, exit_code);
+  addViewCommands(app, exit_code);
+  addRunCommand(app, exit_code);
 
   try {
     app.parse(argc, argv);

@@ -2,6 +2,7 @@
 #include <catageo/error.hpp>
 #include <catageo/io.hpp>
 
+#include <opencv2/core.hpp>
 #include <opencv2/imgcodecs.hpp>
 
 #include <cerrno>
@@ -106,11 +107,14 @@ cv::Mat readImage(const std::string& path, int flags) {
 
 cv::Mat readMask(const std::string& path) {
   const cv::Mat m = readImage(path, cv::IMREAD_UNCHANGED);
-  if (m.depth() != CV_8U || m.channels() != 1)
-    throw DataError(path, "", "a mask must be an 8-bit single-channel image (255 = free), got " +
-                                  std::to_string(m.channels()) + " channel(s) of depth " +
-                                  (m.depth() == CV_8U ? std::string("8U") : std::string("other than 8U")));
-  return m;
+  if (m.depth() != CV_8U)
+    throw DataError(path, "", "a mask must be an 8-bit image (255 = free), got a deeper one");
+  if (m.channels() == 1) return m;
+  // Grey stored as colour (as renderers write it) is a mask; colour is not.
+  std::vector<cv::Mat> c;
+  cv::split(m, c);
+  if (c.size() >= 3 && cv::countNonZero(c[0] != c[1]) == 0 && cv::countNonZero(c[0] != c[2]) == 0) return c[0];
+  throw DataError(path, "", "a mask must be a grey 8-bit image (255 = free), got a colour image");
 }
 
 void writeImage(const std::string& path, const cv::Mat& image, bool overwrite, const std::string& format) {

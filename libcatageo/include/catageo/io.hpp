@@ -25,8 +25,9 @@ CATAGEO_EXPORT std::string readFile(const std::string& path);
 /// an image OpenCV can decode.
 CATAGEO_EXPORT cv::Mat readImage(const std::string& path, int flags);
 
-/// Reads a free-space mask: an 8-bit single-channel image (grey or colour
-/// images are refused), non-zero = free. Throws DataError otherwise.
+/// Reads a free-space mask: an 8-bit grey image, non-zero = free (grey
+/// stored as RGB is accepted; colour images are refused). Throws DataError
+/// otherwise.
 CATAGEO_EXPORT cv::Mat readMask(const std::string& path);
 
 /// Encodes an image in the format of the path's extension (".png",

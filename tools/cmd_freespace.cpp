@@ -1,0 +1,65 @@
+// SPDX-License-Identifier: GPL-3.0-or-later
+//
+// catageo freespace: the free-space mask of a colour catadioptric image.
+#include "cli_common.hpp"
+#include "commands.hpp"
+#include "pipeline.hpp"
+
+#include <catageo/calibration.hpp>
+#include <catageo/freespace.hpp>
+#include <catageo/io.hpp>
+
+#include <iostream>
+#include <memory>
+
+namespace catageo::cli {
+namespace {
+
+struct FreeSpaceCommand {
+  Common common;
+  std::string image, calib, output, distance;
+  double threshold = 0.0, hybrid = 0.0;
+  bool overwrite = false;
+};
+
+int run(const FreeSpaceCommand& o) {
+  const UnifiedCamera cam = readCalibration(o.calib);
+  const cv::Mat image = readCameraImage(o.image, cam);
+  FreeSpaceOptions fo;
+  fo.threshold = o.threshold;
+  fo.hybrid_lambda = o.hybrid;
+  const FreeSpace fs = extractFreeSpace(image, cam, fo);
+  writeImage(o.output, fs.mask, o.overwrite, o.output == "-" ? ".png" : "");
+  if (!o.distance.empty()) writeImage(o.distance, fs.distance, o.overwrite);
+  const int free = cv::countNonZero(fs.mask);
+  info(o.common, "freespace", std::to_string(free) + " free pixels, threshold " + std::to_string(fs.threshold) +
+                                  ", " + std::to_string(fs.holes.size()) + " holes");
+  if (o.common.json && o.output != "-") {
+    nlohmann::json j = {{"output", o.output},       {"free_pixels", free},
+                        {"threshold", fs.threshold}, {"outlines", fs.outlines.size()},
+                        {"holes", fs.holes.size()},  {"seconds", fs.seconds}};
+    std::cout << j.dump(2) << "\n";
+  }
+  return kOk;
+}
+
+}  // namespace
+
+void addFreeSpaceCommand(CLI::App& app, int& exit_code) {
+  auto o = std::make_shared<FreeSpaceCommand>();
+  CLI::App* sub = app.add_subcommand("freespace", "Free-space mask of a colour image");
+  sub->footer("Marches the colour structure-tensor metric from a ring around the blind spot and "
+              "thresholds the colour distance at the first valley of its histogram (or at "
+              "--threshold). Writes an 8-bit mask, 255 = free, the size of the image.");
+  sub->add_option("image", o->image, "Colour image (- for stdin)")->required();
+  sub->add_option("--calib", o->calib, "Calibration file")->required();
+  sub->add_option("-o,--output", o->output, "Output mask PNG (- for stdout)")->required();
+  sub->add_option("--distance", o->distance, "Also write the colour distance Dc as a float TIFF");
+  sub->add_option("--threshold", o->threshold, "Dc threshold (0 = automatic)")->check(CLI::NonNegativeNumber);
+  sub->add_option("--hybrid", o->hybrid, "Use the hybrid metric Gs + LAMBDA T")->check(CLI::NonNegativeNumber);
+  sub->add_flag("--overwrite", o->overwrite, "Replace existing outputs");
+  addCommonOptions(*sub, o->common);
+  sub->callback([o, &exit_code] { exit_code = guarded("freespace", [o] { return run(*o); }); });
+}
+
+}  // namespace catageo::cli

@@ -1,0 +1,109 @@
+// SPDX-License-Identifier: GPL-3.0-or-later
+#include "pipeline.hpp"
+
+#include <catageo/error.hpp>
+#include <catageo/io.hpp>
+
+#include <opencv2/imgcodecs.hpp>
+#include <opencv2/imgproc.hpp>
+
+#include <cmath>
+
+namespace catageo::cli {
+
+const cv::Scalar kRiemannianColour(40, 40, 230), kEuclideanColour(230, 120, 30);
+
+namespace {
+
+void checkSize(const cv::Mat& m, const std::string& path, const UnifiedCamera& camera) {
+  if (m.size() != camera.imageSize())
+    throw DataError(path, "", "the image is " + std::to_string(m.cols) + "x" + std::to_string(m.rows) +
+                                  " but the calibration is " + std::to_string(camera.imageSize().width) + "x" +
+                                  std::to_string(camera.imageSize().height));
+}
+
+nlohmann::json finite(double v) { return std::isfinite(v) ? nlohmann::json(v) : nlohmann::json(nullptr); }
+
+std::vector<cv::Point> polyline(const std::vector<cv::Point2d>& p) {
+  std::vector<cv::Point> out;
+  for (const auto& q : p) out.emplace_back(cvRound(q.x * 16), cvRound(q.y * 16));  // 4 fractional bits
+  return out;
+}
+
+}  // namespace
+
+cv::Mat readCameraImage(const std::string& path, const UnifiedCamera& camera) {
+  cv::Mat img = readImage(path, cv::IMREAD_COLOR);
+  checkSize(img, path, camera);
+  return img;
+}
+
+cv::Mat readCameraMask(const std::string& path, const UnifiedCamera& camera) {
+  cv::Mat m = readMask(path);
+  checkSize(m, path, camera);
+  return m;
+}
+
+PathMetric pathMetricOf(const std::string& name, const UnifiedCamera& camera) {
+  if (name == "sphere") return PathMetric::Sphere;
+  if (name == "floor") return PathMetric::Floor;
+  if (name == "euclidean") return PathMetric::Euclidean;
+  return camera.parameters().floor_height > 0.0 ? PathMetric::Floor : PathMetric::Sphere;
+}
+
+nlohmann::json pathJson(const PlannedPath& p) {
+  nlohmann::json j;
+  j["metric"] = toString(p.metric);
+  j["start"] = {p.start.x, p.start.y};
+  j["goal"] = {p.goal.x, p.goal.y};
+  nlohmann::json px = nlohmann::json::array(), fl = nlohmann::json::array();
+  for (const auto& q : p.pixels) px.push_back({q.x, q.y});
+  for (const auto& X : p.floor) fl.push_back(std::isfinite(X[0]) ? nlohmann::json({X[0], X[1]}) : nlohmann::json(nullptr));
+  j["path"] = px;
+  if (!p.floor.empty()) j["path_floor_m"] = fl;
+  j["length_px"] = p.length_px;
+  j["length_rad"] = p.length_rad;
+  j["length_m"] = finite(p.length_m);
+  const char* unit = p.metric == PathMetric::Sphere ? "rad" : p.metric == PathMetric::Floor ? "m" : "px";
+  j["clearance"] = {{"unit", unit}, {"min", finite(p.min_clearance)}, {"mean", finite(p.mean_clearance)}};
+  j["clearance_m"] = {{"min", finite(p.min_clearance_m)}, {"mean", finite(p.mean_clearance_m)}};
+  nlohmann::json profile = nlohmann::json::array();
+  for (size_t i = 0; i < p.pixels.size(); ++i) {
+    nlohmann::json e = {{"s", p.arc_length[i]}, {"speed", p.speed[i]}, {"clearance", finite(p.clearance[i])}};
+    if (!p.clearance_m.empty()) e["clearance_m"] = finite(p.clearance_m[i]);
+    profile.push_back(e);
+  }
+  j["velocity_profile"] = profile;
+  j["saturation"] = p.saturation;
+  j["seconds"] = p.seconds;
+  return j;
+}
+
+cv::Mat drawPaths(const cv::Mat& image, const std::vector<std::vector<cv::Point2d>>& paths,
+                  const std::vector<cv::Scalar>& colours) {
+  cv::Mat out;
+  if (image.channels() == 1) cv::cvtColor(image, out, cv::COLOR_GRAY2BGR);
+  else out = image.clone();
+  for (size_t i = 0; i < paths.size(); ++i) {
+    if (paths[i].size() < 2) continue;
+    cv::polylines(out, polyline(paths[i]), false, colours[i % colours.size()], 2, cv::LINE_AA, 4);
+    const auto& b = paths[i].back();
+    cv::circle(out, cv::Point(cvRound(b.x * 16), cvRound(b.y * 16)), 5 * 16, colours[i % colours.size()], 2, cv::LINE_AA, 4);
+  }
+  return out;
+}
+
+cv::Mat colourMap(const cv::Mat& map, const std::vector<std::vector<cv::Point2d>>& paths,
+                  const std::vector<cv::Scalar>& colours) {
+  const cv::Mat valid = map == map;  // not NaN
+  double lo = 0, hi = 1;
+  cv::minMaxIdx(map, &lo, &hi, nullptr, nullptr, valid);
+  cv::Mat grey;
+  map.convertTo(grey, CV_8U, hi > lo ? 255.0 / (hi - lo) : 1.0, hi > lo ? -lo * 255.0 / (hi - lo) : 0.0);
+  cv::Mat out;
+  cv::applyColorMap(grey, out, cv::COLORMAP_VIRIDIS);
+  out.setTo(cv::Scalar(0, 0, 0), ~valid);
+  return drawPaths(out, paths, colours);
+}
+
+}  // namespace catageo::cli

@@ -1,0 +1,42 @@
+// SPDX-License-Identifier: GPL-3.0-or-later
+//
+// What several subcommands share: reading inputs that must match the
+// calibration, JSON of planned paths, pictures of maps with paths drawn.
+#pragma once
+
+#include <catageo/camera.hpp>
+#include <catageo/planning.hpp>
+
+#include <nlohmann/json.hpp>
+#include <opencv2/core.hpp>
+
+#include <string>
+#include <vector>
+
+namespace catageo::cli {
+
+/// Reads a colour image (grey images are expanded) of the calibration's size.
+cv::Mat readCameraImage(const std::string& path, const UnifiedCamera& camera);
+/// Reads a mask (8-bit, one channel) of the calibration's size.
+cv::Mat readCameraMask(const std::string& path, const UnifiedCamera& camera);
+
+/// "sphere", "floor", "euclidean" to PathMetric; "riemannian" = floor when
+/// the calibration has floor_height, else sphere.
+PathMetric pathMetricOf(const std::string& name, const UnifiedCamera& camera);
+
+/// The JSON of a planned path: path in pixels (and on the floor), lengths,
+/// clearance figures, velocity profile.
+nlohmann::json pathJson(const PlannedPath& path);
+
+/// A float map coloured (NaN black) with paths drawn on it, for people.
+cv::Mat colourMap(const cv::Mat& map, const std::vector<std::vector<cv::Point2d>>& paths,
+                  const std::vector<cv::Scalar>& colours);
+/// Paths drawn over an image (grey masks are expanded to colour).
+cv::Mat drawPaths(const cv::Mat& image, const std::vector<std::vector<cv::Point2d>>& paths,
+                  const std::vector<cv::Scalar>& colours);
+
+/// Colours of the Riemannian and Euclidean paths (BGR): red and blue, as in
+/// the paper's figures.
+extern const cv::Scalar kRiemannianColour, kEuclideanColour;
+
+}  // namespace catageo::cli
