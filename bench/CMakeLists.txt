@@ -14,3 +14,7 @@ target_link_libraries(catageo_accuracy_tables PRIVATE catageo::catageo opencv_im
 target_include_directories(catageo_accuracy_tables PRIVATE ${PROJECT_SOURCE_DIR}/tests)
 target_compile_definitions(catageo_accuracy_tables PRIVATE
   CATAGEO_SAMPLE_DATA="${PROJECT_SOURCE_DIR}/data")
+
+add_executable(catageo_bench_run bench_run.cpp)
+target_link_libraries(catageo_bench_run PRIVATE catageo::catageo opencv_imgcodecs benchmark::benchmark)
+target_compile_definitions(catageo_bench_run PRIVATE CATAGEO_SAMPLE_DATA="${PROJECT_SOURCE_DIR}/data")

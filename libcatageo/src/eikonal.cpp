@@ -241,9 +241,14 @@ FastMarching::FastMarching(const TriangleMesh& mesh, const MetricField& metric)
     }
   }
 
-  // Virtual triangles per vertex x3: its incident faces, obtuse angles
-  // split by unfolding, and the mesh's extra stencil triangles.
-  std::vector<std::vector<detail::VirtualTriangle>> per(nv);
+  // Virtual triangles (x3; a, b): the corners of the faces, obtuse ones
+  // split by unfolding, and the mesh's extra stencil triangles. Flat arrays
+  // grouped by counting sort: a vector per vertex costs more than the march.
+  struct Corner {
+    int x3, a, b;
+  };
+  std::vector<Corner> corners;
+  corners.reserve(3 * (T.size() + d.mesh.stencilTriangles().size()));
   auto corner = [&](const cv::Vec3i& t, int k, int face) {
     const int x3 = t[k], x1 = t[(k + 1) % 3], x2 = t[(k + 2) % 3];
     if (!d.valid[x3] || !d.valid[x1] || !d.valid[x2]) return;
@@ -251,7 +256,7 @@ FastMarching::FastMarching(const TriangleMesh& mesh, const MetricField& metric)
     const cv::Vec2d e1(X[x1].x - X[x3].x, X[x1].y - X[x3].y);
     const cv::Vec2d e2(X[x2].x - X[x3].x, X[x2].y - X[x3].y);
     if (e1.dot(M * e2) >= 0.0) {
-      per[x3].push_back({x1, x2});
+      corners.push_back({x3, x1, x2});
       return;
     }
     if (face < 0) return;  // an obtuse stencil triangle adds nothing
@@ -262,48 +267,63 @@ FastMarching::FastMarching(const TriangleMesh& mesh, const MetricField& metric)
       return;
     }
     ++d.setup.unfolded;
-    per[x3].push_back({x1, r});
-    per[x3].push_back({r, x2});
+    corners.push_back({x3, x1, r});
+    corners.push_back({x3, r, x2});
   };
   for (int f = 0; f < static_cast<int>(T.size()); ++f)
     for (int k = 0; k < 3; ++k) corner(T[f], k, f);
   for (const cv::Vec3i& t : d.mesh.stencilTriangles())
     for (int k = 0; k < 3; ++k) corner(t, k, -1);
+
+  // Group by x3 (counting sort).
+  std::vector<int> offset(nv + 1, 0);
+  for (const Corner& c : corners) ++offset[c.x3 + 1];
+  for (int v = 0; v < nv; ++v) offset[v + 1] += offset[v];
+  std::vector<Corner> grouped(corners.size());
+  {
+    std::vector<int> fill(offset.begin(), offset.end() - 1);
+    for (const Corner& c : corners) grouped[fill[c.x3]++] = c;
+  }
+  std::vector<Corner>().swap(corners);
+
   // A triangle whose angle at x3 is split by two others through a vertex c,
   // (x3; a, c) and (x3; c, b), adds nothing the finer pair does not: the
   // pixel grid keeps its eight 45-degree triangles per vertex.
-  for (auto& list : per) {
-    std::vector<detail::VirtualTriangle> kept;
-    for (const auto& t : list) {
+  std::vector<Corner> kept;
+  kept.reserve(grouped.size());
+  for (int x3 = 0; x3 < nv; ++x3) {
+    const Corner* begin = grouped.data() + offset[x3];
+    const Corner* end = grouped.data() + offset[x3 + 1];
+    for (const Corner* t = begin; t != end; ++t) {
       bool split = false;
-      for (const auto& u : list) {
-        if (u.a != t.a || u.b == t.b) continue;
-        for (const auto& w : list)
-          if (w.a == u.b && w.b == t.b) split = true;
+      for (const Corner* u = begin; u != end && !split; ++u) {
+        if (u->a != t->a || u->b == t->b) continue;
+        for (const Corner* w = begin; w != end; ++w)
+          if (w->a == u->b && w->b == t->b) {
+            split = true;
+            break;
+          }
       }
-      if (!split) kept.push_back(t);
+      if (split)
+        ++d.setup.redundant;
+      else
+        kept.push_back(*t);
     }
-    d.setup.redundant += list.size() - kept.size();
-    list.swap(kept);
   }
-  for (const auto& p : per) d.setup.virtual_triangles += p.size();
+  std::vector<Corner>().swap(grouped);
+  d.setup.virtual_triangles = kept.size();
 
   // Dependents: x3 depends on v when v is a mesh neighbour of x3 or a base
   // vertex of one of x3's virtual triangles. Each (v, x3) entry lists the
   // virtual triangles of x3 that have v as a base vertex: accepting v can
   // only improve x3 through those, so the march touches nothing else.
-  struct Pending {
-    int x3;
+  using detail::kVIsFirst;
+  struct Link {
+    int v, x3, code;  // code: the other base vertex (| kVIsFirst when v is x1), or -1 for an edge
     double edge;
-    std::vector<int> vts;
   };
-  std::vector<std::vector<Pending>> deps(nv);
-  auto entry = [&](int v, int x3) -> Pending& {
-    for (auto& e : deps[v])
-      if (e.x3 == x3) return e;
-    deps[v].push_back({x3, kInf, {}});
-    return deps[v].back();
-  };
+  std::vector<Link> links;
+  links.reserve(2 * kept.size() + 6 * (T.size() + d.mesh.stencilTriangles().size()));
   auto addEdges = [&](const cv::Vec3i& t) {
     for (int k = 0; k < 3; ++k) {
       const int x3 = t[k];
@@ -313,33 +333,64 @@ FastMarching::FastMarching(const TriangleMesh& mesh, const MetricField& metric)
         if (!d.valid[v]) continue;
         const cv::Matx22d M = (d.vmetric[x3] + d.vmetric[v]) * 0.5;
         const cv::Vec2d e(X[v].x - X[x3].x, X[v].y - X[x3].y);
-        Pending& p = entry(v, x3);
-        p.edge = std::min(p.edge, std::sqrt(e.dot(M * e)));
+        links.push_back({v, x3, -1, std::sqrt(e.dot(M * e))});
       }
     }
   };
   for (const cv::Vec3i& t : T) addEdges(t);
   for (const cv::Vec3i& t : d.mesh.stencilTriangles()) addEdges(t);
-  using detail::kVIsFirst;
-  for (int x3 = 0; x3 < nv; ++x3) {
-    for (const detail::VirtualTriangle& t : per[x3]) {
-      entry(t.a, x3).vts.push_back(t.b | kVIsFirst);
-      entry(t.b, x3).vts.push_back(t.a);
-    }
-    std::vector<detail::VirtualTriangle>().swap(per[x3]);
+  for (const Corner& c : kept) {
+    links.push_back({c.a, c.x3, c.b | kVIsFirst, kInf});
+    links.push_back({c.b, c.x3, c.a, kInf});
   }
+  std::vector<Corner>().swap(kept);
+  // Group by v (counting sort), then by x3 within each v.
+  std::fill(offset.begin(), offset.end(), 0);
+  for (const Link& l : links) ++offset[l.v + 1];
+  for (int v = 0; v < nv; ++v) offset[v + 1] += offset[v];
+  std::vector<Link> byv(links.size());
+  {
+    std::vector<int> fill(offset.begin(), offset.end() - 1);
+    for (const Link& l : links) byv[fill[l.v]++] = l;
+  }
+  std::vector<Link>().swap(links);
+  // Per v, one dependent entry per distinct x3, found with a scratch slot
+  // per vertex (sorting the links cost a third of the set-up).
   d.dep_offset.assign(nv + 1, 0);
-  for (int v = 0; v < nv; ++v) d.dep_offset[v + 1] = d.dep_offset[v] + static_cast<int>(deps[v].size());
-  d.dep.reserve(d.dep_offset[nv]);
-  d.dep_vt_offset.reserve(d.dep_offset[nv] + 1);
-  d.dep_vt_offset.push_back(0);
-  for (auto& list : deps) {
-    for (const Pending& p : list) {
-      d.dep.push_back({p.x3, p.edge});
-      d.dep_vt.insert(d.dep_vt.end(), p.vts.begin(), p.vts.end());
-      d.dep_vt_offset.push_back(static_cast<int>(d.dep_vt.size()));
+  d.dep.clear();
+  d.dep_vt.clear();
+  d.dep_vt_offset.assign(1, 0);
+  d.dep_vt.reserve(byv.size());
+  std::vector<int> slot(nv, -1), count;
+  for (int v = 0; v < nv; ++v) {
+    const Link* begin = byv.data() + offset[v];
+    const Link* end = byv.data() + offset[v + 1];
+    const int first = static_cast<int>(d.dep.size());
+    count.clear();
+    for (const Link* l = begin; l != end; ++l) {
+      int& k = slot[l->x3];
+      if (k < 0) {
+        k = static_cast<int>(d.dep.size());
+        d.dep.push_back({l->x3, kInf});
+        count.push_back(0);
+      }
+      if (l->code < 0)
+        d.dep[k].edge = std::min(d.dep[k].edge, l->edge);
+      else
+        ++count[k - first];
     }
-    std::vector<Pending>().swap(list);
+    // Triangle updates laid out contiguously per entry.
+    std::vector<int> fill(count.size());
+    for (size_t i = 0; i < count.size(); ++i) {
+      fill[i] = d.dep_vt_offset.back();
+      d.dep_vt_offset.push_back(fill[i] + count[i]);
+    }
+    d.dep_vt.resize(d.dep_vt_offset.back());
+    for (const Link* l = begin; l != end; ++l) {
+      if (l->code >= 0) d.dep_vt[fill[slot[l->x3] - first]++] = l->code;
+    }
+    for (const Link* l = begin; l != end; ++l) slot[l->x3] = -1;
+    d.dep_offset[v + 1] = static_cast<int>(d.dep.size());
   }
 
   d.dist.assign(nv, kInf);
