@@ -40,15 +40,25 @@ TEST(Birdseye, MapsProjectTheFloorPointsOfTheirPixels) {
   EXPECT_LT(mx.at<float>(100, 150), 0.f);
 }
 
-TEST(Birdseye, LabelLinesUpWithTheSceneFloorPolygon) {
-  // The corridor's free floor is x in [-0.8, 0.8] m: in the bird's-eye view
-  // of the exact label its side edges are the columns (+-0.8 s + (W-1)/2).
-  const std::string base = kScenes + "corridor_indoor_hyperbolic";
+struct StraightEdges {
+  const char* scene;
+  double half_width;  // the free floor is |x| <= half_width [m] ...
+  double y_min, y_max;  // ... for y_min <= |y| <= y_max [m]
+};
+
+class BirdseyeOfLabel : public ::testing::TestWithParam<StraightEdges> {};
+
+TEST_P(BirdseyeOfLabel, LinesUpWithTheSceneFloorPolygon) {
+  // In the bird's-eye view of the exact (ray-traced) label, the free floor's
+  // straight side edges lie on the columns +-half_width s + (W-1)/2: the
+  // mirror geometry, the calibration derived from it and the views agree.
+  const StraightEdges e = GetParam();
+  const std::string base = kScenes + e.scene;
   const UnifiedCamera cam = readCalibration(base + ".yaml");
   const cv::Mat label = cv::imread(base + "_label.png", cv::IMREAD_GRAYSCALE);
   const FloorPlane floor = FloorPlane::of(cam);
   const double s = 40.0;
-  const cv::Size size(161, 321);
+  const cv::Size size(241, 321);
   cv::Mat mx, my;
   birdseyeMaps(cam, floor, size, s, mx, my);
   const cv::Mat view = remapView(label, mx, my);
@@ -56,25 +66,27 @@ TEST(Birdseye, LabelLinesUpWithTheSceneFloorPolygon) {
   int rows = 0;
   for (int j = 0; j < size.height; ++j) {
     const double y = (j - 160.0) / s;
-    if (std::abs(y) < 0.6 || std::abs(y) > 3.0) continue;  // the blind spot; far away
+    if (std::abs(y) < e.y_min || std::abs(y) > e.y_max) continue;
     for (int side : {-1, 1}) {
-      // The first non-free column going out from the axis.
-      int edge = -1;
-      for (int i = 80; i >= 0 && i < size.width; i += side)
+      int edge = -1;  // the first non-free column going out from the axis
+      for (int i = 120; i >= 0 && i < size.width; i += side)
         if (view.at<uchar>(j, i) < 128) {
           edge = i;
           break;
         }
       ASSERT_GE(edge, 0);
-      const double boundary = side * 0.8 * s + 80.0;  // between the last free and the first non-free column
-      const double found = edge - side * 0.5;
-      worst = std::max(worst, std::abs(found - boundary));
+      const double boundary = side * e.half_width * s + 120.0;
+      worst = std::max(worst, std::abs(edge - side * 0.5 - boundary));
     }
     ++rows;
   }
-  EXPECT_GT(rows, 150);
-  EXPECT_LE(worst, 1.0);
+  EXPECT_GT(rows, 100);
+  EXPECT_LE(worst, 1.0) << e.scene;
 }
+
+INSTANTIATE_TEST_SUITE_P(Scenes, BirdseyeOfLabel,
+                         ::testing::Values(StraightEdges{"corridor_indoor_hyperbolic", 0.8, 0.6, 3.0},
+                                           StraightEdges{"crossroads_outdoor_parabolic", 1.2, 1.6, 3.0}));
 
 TEST(Panorama, ColumnsAreAzimuthAndRowsAreElevation) {
   const UnifiedCamera cam = readCalibration(kScenes + "crossroads_outdoor_parabolic.yaml");
