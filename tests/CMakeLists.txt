@@ -23,7 +23,8 @@ gtest_discover_tests(catageo_tests DISCOVERY_TIMEOUT 60)
 if(CATAGEO_BUILD_TOOLS)
   add_executable(catageo_cli_tests test_cli.cpp)
   find_package(nlohmann_json 3 REQUIRED)
-  target_link_libraries(catageo_cli_tests PRIVATE catageo::catageo opencv_imgcodecs opencv_imgproc
+  find_package(OpenCV 4 REQUIRED COMPONENTS videoio)
+  target_link_libraries(catageo_cli_tests PRIVATE catageo::catageo opencv_imgcodecs opencv_imgproc opencv_videoio
     nlohmann_json::nlohmann_json GTest::gtest GTest::gtest_main)
   target_compile_definitions(catageo_cli_tests PRIVATE
     CATAGEO_CLI="$<TARGET_FILE:catageo_cli>"

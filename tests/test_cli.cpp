@@ -10,6 +10,7 @@
 #include <nlohmann/json.hpp>
 #include <opencv2/imgcodecs.hpp>
 #include <opencv2/imgproc.hpp>
+#include <opencv2/videoio.hpp>
 
 #include <sys/wait.h>
 
@@ -224,4 +225,22 @@ TEST_F(Cli, RunWritesEverythingAndAReport) {
   EXPECT_EQ(many.code, 0) << many.err;
   EXPECT_TRUE(fs::exists(dir_ / "many" / "report.json"));
   EXPECT_TRUE(fs::exists(dir_ / "many" / "obstacles_indoor_parabolic" / "paths.png"));
+}
+
+TEST_F(Cli, RunTakesAVideo) {
+  // Two frames of the sample in an MJPEG AVI (OpenCV's own encoder).
+  const cv::Mat frame = cv::imread(kScene + ".png");
+  cv::VideoWriter video(path("in.avi"), cv::VideoWriter::fourcc('M', 'J', 'P', 'G'), 5.0, frame.size());
+  ASSERT_TRUE(video.isOpened());
+  video.write(frame);
+  video.write(frame);
+  video.release();
+  const Outcome r = run("run " + path("in.avi") + " --calib " + kScene + ".yaml" + kStartGoal + " --outdir " +
+                        path("video") + " -q");
+  ASSERT_EQ(r.code, 0) << r.err;
+  EXPECT_TRUE(fs::exists(dir_ / "video" / "frame_00000" / "report.json"));
+  EXPECT_TRUE(fs::exists(dir_ / "video" / "frame_00001" / "paths.png"));
+  const nlohmann::json all = nlohmann::json::parse(readFile(path("video/report.json")));
+  ASSERT_EQ(all.size(), 2u);
+  EXPECT_TRUE(all[1]["comparison"]["riemannian_keeps_more_clearance"].get<bool>());
 }
