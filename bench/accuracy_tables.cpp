@@ -131,23 +131,8 @@ void backtracking() {
     fm.addSourcePoint(source);
     fm.solve();
     const auto path = fm.backtrack(start);
-    cv::Vec3d a, b;
-    cam.lift({source.x, source.y}, a);
-    cam.lift({start.x, start.y}, b);
-    const double omega = std::acos(a.dot(b));
-    std::vector<cv::Point2d> arc;
-    for (int i = 0; i <= 4000; ++i) {
-      const double t = i / 4000.0;
-      cv::Vec2d u;
-      cam.project((std::sin((1 - t) * omega) * a + std::sin(t * omega) * b) / std::sin(omega), u);
-      arc.emplace_back(u[0], u[1]);
-    }
-    double worst = 0.0;
-    for (const auto& q : path) {
-      double best = INFINITY;
-      for (const auto& r : arc) best = std::min(best, std::hypot(q.x - r.x, q.y - r.y));
-      worst = std::max(worst, best);
-    }
+    double omega = 0.0;
+    const double worst = accuracy::greatCircleDeviation(cam, source, start, path, &omega);
     const double len = metricLength(MetricField::sphere(cam), path);
     std::printf("| (%.1f, %.1f) | (%.1f, %.1f) | %zu | %.3f | %.3f |\n", source.x, source.y, start.x, start.y,
                 path.size(), worst, 100 * std::abs(len - omega) / omega);

@@ -85,4 +85,30 @@ inline bool floorSegmentInside(const UnifiedCamera& cam, const FloorPlane& floor
   return true;
 }
 
+/// The largest distance [px] of a path's points from the image of the exact
+/// great-circle arc between the rays of two pixels (sampled densely), and
+/// the arc's angle [rad].
+inline double greatCircleDeviation(const UnifiedCamera& cam, const cv::Point2d& u1, const cv::Point2d& u2,
+                                   const std::vector<cv::Point2d>& path, double* angle = nullptr) {
+  cv::Vec3d a, b;
+  cam.lift({u1.x, u1.y}, a);
+  cam.lift({u2.x, u2.y}, b);
+  const double omega = std::acos(std::clamp(a.dot(b), -1.0, 1.0));
+  if (angle) *angle = omega;
+  std::vector<cv::Point2d> arc;
+  for (int i = 0; i <= 4000; ++i) {
+    const double t = i / 4000.0;
+    cv::Vec2d u;
+    cam.project((std::sin((1 - t) * omega) * a + std::sin(t * omega) * b) / std::sin(omega), u);
+    arc.emplace_back(u[0], u[1]);
+  }
+  double worst = 0.0;
+  for (const cv::Point2d& q : path) {
+    double best = INFINITY;
+    for (const cv::Point2d& r : arc) best = std::min(best, std::hypot(q.x - r.x, q.y - r.y));
+    worst = std::max(worst, best);
+  }
+  return worst;
+}
+
 }  // namespace catageo::accuracy

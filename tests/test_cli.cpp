@@ -132,7 +132,7 @@ TEST_F(Cli, ErrorsHaveTheirCodesAndLeaveNoFile) {
   cv::imwrite(path("small.png"), cv::Mat(10, 10, CV_8U, cv::Scalar(255)));
   r = run("distance --calib " + kHyperbolic + " --mask " + path("small.png") + " -o " + out);
   EXPECT_EQ(r.code, 65);
-  EXPECT_NE(r.err.find("10x10"), std::string::npos) << r.err;
+  EXPECT_NE(r.err.find("10x10"), std::string::npos) << r.err;  // "the image is 10x10 but the calibration is 800x600"
   r = run("distance --calib " + kHyperbolic + " --source 500,300 -o " + path("no/such/dir/d.tiff"));
   EXPECT_EQ(r.code, 73);
   EXPECT_FALSE(fs::exists(out));

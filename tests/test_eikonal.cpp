@@ -236,24 +236,8 @@ TEST(Backtrack, ParabolicGeodesicsAreCirclesInTheImage) {
     ASSERT_GT(path.size(), 10u);
     EXPECT_EQ(path.front(), start);
     EXPECT_LT(std::hypot(path.back().x - source.x, path.back().y - source.y), 1e-9);
-    // The exact arc, densely.
-    cv::Vec3d a, b;
-    cam.lift({source.x, source.y}, a);
-    cam.lift({start.x, start.y}, b);
-    const double omega = std::acos(a.dot(b));
-    std::vector<cv::Point2d> arc;
-    for (int i = 0; i <= 4000; ++i) {
-      const double t = i / 4000.0;
-      cv::Vec2d u;
-      cam.project((std::sin((1 - t) * omega) * a + std::sin(t * omega) * b) / std::sin(omega), u);
-      arc.emplace_back(u[0], u[1]);
-    }
-    double worst = 0.0;
-    for (const cv::Point2d& q : path) {
-      double best = INFINITY;
-      for (const cv::Point2d& r : arc) best = std::min(best, std::hypot(q.x - r.x, q.y - r.y));
-      worst = std::max(worst, best);
-    }
+    double omega = 0.0;
+    const double worst = accuracy::greatCircleDeviation(cam, source, start, path, &omega);
     EXPECT_LE(worst, 1.0) << "source " << source << " start " << start;
     // Its sphere length is the great-circle angle.
     EXPECT_NEAR(metricLength(MetricField::sphere(cam), path), omega, 0.01 * omega);

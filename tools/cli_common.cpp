@@ -5,6 +5,7 @@
 #include <catageo/planning.hpp>
 
 #include <cmath>
+#include <cstdio>
 #include <cstdlib>
 #include <iostream>
 #include <sstream>
@@ -33,6 +34,15 @@ std::vector<double> parseTuple(const std::string& text, size_t n, const std::str
     throw CLI::ValidationError(what, "'" + text + "' is not " + std::to_string(n) +
                                          " comma-separated numbers");
   return out;
+}
+
+cv::Size parseSize(const std::string& s, const std::string& what) {
+  int w = 0, h = 0;
+  char x = 0, extra = 0;
+  if (std::sscanf(s.c_str(), "%d%c%d%c", &w, &x, &h, &extra) != 3 || (x != 'x' && x != 'X') || w < 1 || h < 1 ||
+      w > 16384 || h > 16384)
+    throw catageo::InvalidArgument(what + " " + s + ": expected WxH, 1 to 16384 pixels each");
+  return {w, h};
 }
 
 CLI::Validator tupleValidator(size_t n) {

@@ -42,6 +42,9 @@ using Action = std::function<int()>;
 /// Parses "X,Y" (or "X,Y,Z" with n = 3) into numbers.
 std::vector<double> parseTuple(const std::string& text, size_t n, const std::string& what);
 
+/// Parses "WxH" (1 to 16384 pixels each); `what` names the option.
+cv::Size parseSize(const std::string& text, const std::string& what);
+
 /// A CLI11 validator that accepts "X,Y" (n = 2) or "X,Y,Z" (n = 3).
 CLI::Validator tupleValidator(size_t n);
 

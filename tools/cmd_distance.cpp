@@ -4,6 +4,7 @@
 // boundary of a free-space mask, as a float TIFF.
 #include "cli_common.hpp"
 #include "commands.hpp"
+#include "pipeline.hpp"
 
 #include <catageo/calibration.hpp>
 #include <catageo/eikonal.hpp>
@@ -53,11 +54,7 @@ int run(const DistanceOptions& o) {
   // The domain: the mirror annulus, or the free space of a mask inside it.
   cv::Mat domain = cam.domainMask();
   if (!o.mask.empty()) {
-    const cv::Mat mask = readMask(o.mask);
-    if (mask.size() != size)
-      throw DataError(o.mask, "", "the mask is " + std::to_string(mask.cols) + "x" + std::to_string(mask.rows) +
-                                      " but the calibration is " + std::to_string(size.width) + "x" +
-                                      std::to_string(size.height));
+    const cv::Mat mask = readCameraMask(o.mask, cam);
     domain &= (mask != 0);
     if (cv::countNonZero(domain) == 0) throw DataError(o.mask, "", "no free pixel inside the mirror");
   }

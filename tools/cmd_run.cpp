@@ -80,10 +80,7 @@ std::vector<Frame> listFrames(const RunCommand& o, const UnifiedCamera& cam) {
       if (!video.isOpened()) throw IoError(in, IoError::Operation::Read, "cannot open the video");
       cv::Mat f;
       for (int i = 0; video.read(f); ++i) {
-        if (f.size() != cam.imageSize())
-          throw DataError(in, "", "video frames are " + std::to_string(f.cols) + "x" + std::to_string(f.rows) +
-                                      ", the calibration is " + std::to_string(cam.imageSize().width) + "x" +
-                                      std::to_string(cam.imageSize().height));
+        checkImageSize(f, in, cam);
         char name[32];
         std::snprintf(name, sizeof name, "frame_%05d", i);
         frames.push_back({name, in + " frame " + std::to_string(i), "", f.clone()});
@@ -104,14 +101,6 @@ void progress(const Common& c, size_t done, size_t total) {
             << (done == total ? "\n" : "") << std::flush;
 }
 
-cv::Size parseSize(const std::string& s) {
-  int w = 0, h = 0;
-  char x = 0, extra = 0;
-  if (std::sscanf(s.c_str(), "%d%c%d%c", &w, &x, &h, &extra) != 3 || (x != 'x' && x != 'X') || w < 1 || h < 1 ||
-      w > 16384 || h > 16384)
-    throw InvalidArgument("--birdseye-size " + s + ": expected WxH");
-  return {w, h};
-}
 
 // The whole method on one image; writes its outputs into dir, returns its report.
 nlohmann::json runOne(const RunCommand& o, const UnifiedCamera& cam, const cv::Mat& image, const fs::path& dir) {
@@ -160,7 +149,7 @@ nlohmann::json runOne(const RunCommand& o, const UnifiedCamera& cam, const cv::M
   };
   if (floor) {
     const FloorPlane fp = FloorPlane::of(cam, 1e6);
-    const cv::Size bs = parseSize(o.birdseye_size);
+    const cv::Size bs = parseSize(o.birdseye_size, "--birdseye-size");
     cv::Mat mx, my;
     birdseyeMaps(cam, fp, bs, o.scale, mx, my);
     const std::vector<std::vector<cv::Point2d>> top = {pathToBirdseye(pr.pixels, cam, fp, bs, o.scale),

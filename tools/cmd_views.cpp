@@ -23,23 +23,12 @@ struct ViewCommand {
   bool overwrite = false;
 };
 
-cv::Size parseSize(const std::string& s) {
-  int w = 0, h = 0;
-  char x = 0, extra = 0;
-  if (std::sscanf(s.c_str(), "%d%c%d%c", &w, &x, &h, &extra) != 3 || (x != 'x' && x != 'X') || w < 1 || h < 1 ||
-      w > 16384 || h > 16384)
-    throw InvalidArgument("--size " + s + ": expected WxH, 1 to 16384 pixels each");
-  return {w, h};
-}
 
 int run(const ViewCommand& o, bool birdseye) {
   const UnifiedCamera cam = readCalibration(o.calib);
-  cv::Mat input = readImage(o.input, cv::IMREAD_UNCHANGED);  // images, masks and float maps
-  if (input.size() != cam.imageSize())
-    throw DataError(o.input, "", "the image is " + std::to_string(input.cols) + "x" + std::to_string(input.rows) +
-                                     " but the calibration is " + std::to_string(cam.imageSize().width) + "x" +
-                                     std::to_string(cam.imageSize().height));
-  const cv::Size size = parseSize(o.size);
+  const cv::Mat input = readImage(o.input, cv::IMREAD_UNCHANGED);  // images, masks and float maps
+  checkImageSize(input, o.input, cam);
+  const cv::Size size = parseSize(o.size, "--size");
   cv::Mat mx, my;
   if (birdseye) {
     if (!(cam.parameters().floor_height > 0.0))

@@ -15,13 +15,6 @@ const cv::Scalar kRiemannianColour(40, 40, 230), kEuclideanColour(230, 120, 30);
 
 namespace {
 
-void checkSize(const cv::Mat& m, const std::string& path, const UnifiedCamera& camera) {
-  if (m.size() != camera.imageSize())
-    throw DataError(path, "", "the image is " + std::to_string(m.cols) + "x" + std::to_string(m.rows) +
-                                  " but the calibration is " + std::to_string(camera.imageSize().width) + "x" +
-                                  std::to_string(camera.imageSize().height));
-}
-
 nlohmann::json finite(double v) { return std::isfinite(v) ? nlohmann::json(v) : nlohmann::json(nullptr); }
 
 std::vector<cv::Point> polyline(const std::vector<cv::Point2d>& p) {
@@ -32,15 +25,22 @@ std::vector<cv::Point> polyline(const std::vector<cv::Point2d>& p) {
 
 }  // namespace
 
+void checkImageSize(const cv::Mat& m, const std::string& path, const UnifiedCamera& camera) {
+  if (m.size() != camera.imageSize())
+    throw DataError(path, "", "the image is " + std::to_string(m.cols) + "x" + std::to_string(m.rows) +
+                                  " but the calibration is " + std::to_string(camera.imageSize().width) + "x" +
+                                  std::to_string(camera.imageSize().height));
+}
+
 cv::Mat readCameraImage(const std::string& path, const UnifiedCamera& camera) {
   cv::Mat img = readImage(path, cv::IMREAD_COLOR);
-  checkSize(img, path, camera);
+  checkImageSize(img, path, camera);
   return img;
 }
 
 cv::Mat readCameraMask(const std::string& path, const UnifiedCamera& camera) {
   cv::Mat m = readMask(path);
-  checkSize(m, path, camera);
+  checkImageSize(m, path, camera);
   return m;
 }
 

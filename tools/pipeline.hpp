@@ -15,6 +15,9 @@
 
 namespace catageo::cli {
 
+/// Throws DataError unless the image has the calibration's size.
+void checkImageSize(const cv::Mat& image, const std::string& path, const UnifiedCamera& camera);
+
 /// Reads a colour image (grey images are expanded) of the calibration's size.
 cv::Mat readCameraImage(const std::string& path, const UnifiedCamera& camera);
 /// Reads a mask (8-bit, one channel) of the calibration's size.
