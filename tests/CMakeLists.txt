@@ -21,13 +21,14 @@ include(GoogleTest)
 gtest_discover_tests(catageo_tests DISCOVERY_TIMEOUT 60)
 
 if(CATAGEO_BUILD_TOOLS)
-  add_executable(catageo_cli_tests test_cli.cpp)
+  add_executable(catageo_cli_tests test_cli.cpp test_bad_input.cpp)
   find_package(nlohmann_json 3 REQUIRED)
   find_package(OpenCV 4 REQUIRED COMPONENTS videoio)
   target_link_libraries(catageo_cli_tests PRIVATE catageo::catageo opencv_imgcodecs opencv_imgproc opencv_videoio
     nlohmann_json::nlohmann_json GTest::gtest GTest::gtest_main)
   target_compile_definitions(catageo_cli_tests PRIVATE
     CATAGEO_CLI="$<TARGET_FILE:catageo_cli>"
+    CATAGEO_TEST_DATA="${CMAKE_CURRENT_SOURCE_DIR}/data"
     CATAGEO_SAMPLE_DATA="${PROJECT_SOURCE_DIR}/data")
   add_dependencies(catageo_cli_tests catageo_cli)
   gtest_discover_tests(catageo_cli_tests DISCOVERY_TIMEOUT 60)

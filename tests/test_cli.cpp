@@ -20,47 +20,10 @@
 #include <fstream>
 #include <sstream>
 
-namespace fs = std::filesystem;
 using namespace catageo;
 
-namespace {
+#include "cli_fixture.hpp"
 
-const std::string kBinary = CATAGEO_CLI;
-const std::string kSamples = CATAGEO_SAMPLE_DATA;
-const std::string kHyperbolic = kSamples + "/calib/hyperbolic_800x600.yaml";
-
-struct Outcome {
-  int code;
-  std::string out, err;
-};
-
-class Cli : public ::testing::Test {
- protected:
-  void SetUp() override {
-    dir_ = fs::temp_directory_path() / ("catageo_cli_" + std::to_string(::getpid()) + "_" +
-                                        ::testing::UnitTest::GetInstance()->current_test_info()->name());
-    fs::create_directories(dir_);
-  }
-  void TearDown() override { fs::remove_all(dir_); }
-
-  std::string path(const std::string& name) const { return (dir_ / name).string(); }
-
-  Outcome run(const std::string& args) const {
-    const std::string out = path("stdout.txt"), err = path("stderr.txt");
-    const int status = std::system((kBinary + " " + args + " >" + out + " 2>" + err + " </dev/null").c_str());
-    auto slurp = [](const std::string& p) {
-      std::ifstream in(p);
-      std::stringstream ss;
-      ss << in.rdbuf();
-      return ss.str();
-    };
-    return {WIFEXITED(status) ? WEXITSTATUS(status) : -1, slurp(out), slurp(err)};
-  }
-
-  fs::path dir_;
-};
-
-}  // namespace
 
 TEST_F(Cli, VersionAndHelp) {
   const Outcome v = run("--version");

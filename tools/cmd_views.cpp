@@ -26,7 +26,7 @@ struct ViewCommand {
 
 int run(const ViewCommand& o, bool birdseye) {
   const UnifiedCamera cam = readCalibration(o.calib);
-  const cv::Mat input = readImage(o.input, cv::IMREAD_UNCHANGED);  // images, masks and float maps
+  const cv::Mat input = readImageQuietly(o.input, cv::IMREAD_UNCHANGED);  // images, masks and float maps
   checkImageSize(input, o.input, cam);
   const cv::Size size = parseSize(o.size, "--size");
   cv::Mat mx, my;

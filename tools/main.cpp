@@ -4,10 +4,12 @@
 #include "cli_common.hpp"
 #include "commands.hpp"
 
+#include <catageo/io.hpp>
 #include <catageo/version.hpp>
 
 int main(int argc, char** argv) {
   using namespace catageo::cli;
+  catageo::installInterruptCleanup();
   CLI::App app{"catageo: geodesics, free space and safe paths in catadioptric images.\n"
                "Exit codes: 0 ok, 3 no path, 64 usage, 65 bad data, 66 no input, 70 internal error, "
                "73 cannot create output."};

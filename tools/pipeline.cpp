@@ -8,6 +8,10 @@
 #include <opencv2/imgproc.hpp>
 
 #include <cmath>
+#include <cstdio>
+
+#include <fcntl.h>
+#include <unistd.h>
 
 namespace catageo::cli {
 
@@ -25,6 +29,41 @@ std::vector<cv::Point> polyline(const std::vector<cv::Point2d>& p) {
 
 }  // namespace
 
+namespace {
+
+// Keeps the decoders' own messages (libpng, libjpeg) off stderr while it
+// lives: the error reaches the user once, through the exception. The CLI is
+// single-threaded, so silencing fd 2 hides nobody else's output.
+class QuietStderr {
+ public:
+  QuietStderr() {
+    std::fflush(stderr);
+    saved_ = ::dup(2);
+    const int null = ::open("/dev/null", O_WRONLY);
+    if (saved_ >= 0 && null >= 0) ::dup2(null, 2);
+    if (null >= 0) ::close(null);
+  }
+  ~QuietStderr() {
+    std::fflush(stderr);
+    if (saved_ >= 0) {
+      ::dup2(saved_, 2);
+      ::close(saved_);
+    }
+  }
+  QuietStderr(const QuietStderr&) = delete;
+  QuietStderr& operator=(const QuietStderr&) = delete;
+
+ private:
+  int saved_ = -1;
+};
+
+}  // namespace
+
+cv::Mat readImageQuietly(const std::string& path, int flags) {
+  const QuietStderr quiet;
+  return readImage(path, flags);
+}
+
 void checkImageSize(const cv::Mat& m, const std::string& path, const UnifiedCamera& camera) {
   if (m.size() != camera.imageSize())
     throw DataError(path, "", "the image is " + std::to_string(m.cols) + "x" + std::to_string(m.rows) +
@@ -33,13 +72,17 @@ void checkImageSize(const cv::Mat& m, const std::string& path, const UnifiedCame
 }
 
 cv::Mat readCameraImage(const std::string& path, const UnifiedCamera& camera) {
-  cv::Mat img = readImage(path, cv::IMREAD_COLOR);
+  cv::Mat img = readImageQuietly(path, cv::IMREAD_COLOR);
   checkImageSize(img, path, camera);
   return img;
 }
 
 cv::Mat readCameraMask(const std::string& path, const UnifiedCamera& camera) {
-  cv::Mat m = readMask(path);
+  cv::Mat m;
+  {
+    const QuietStderr quiet;
+    m = readMask(path);
+  }
   checkImageSize(m, path, camera);
   return m;
 }

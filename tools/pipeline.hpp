@@ -15,6 +15,10 @@
 
 namespace catageo::cli {
 
+/// catageo::readImage with the decoders' own messages (libpng, libjpeg)
+/// kept off stderr: the error reaches the user once, through the exception.
+cv::Mat readImageQuietly(const std::string& path, int flags);
+
 /// Throws DataError unless the image has the calibration's size.
 void checkImageSize(const cv::Mat& image, const std::string& path, const UnifiedCamera& camera);
 

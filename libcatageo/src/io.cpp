@@ -5,7 +5,10 @@
 #include <opencv2/core.hpp>
 #include <opencv2/imgcodecs.hpp>
 
+#include <atomic>
+#include <cstdlib>
 #include <cerrno>
+#include <csignal>
 #include <iostream>
 #include <cstring>
 #include <fstream>
@@ -20,6 +23,47 @@ namespace catageo {
 namespace {
 
 std::string sysError() { return std::strerror(errno); }
+
+// Temporary files being written, for the interrupt handler: fixed storage
+// and atomic flags, because a signal handler may only read such memory.
+constexpr int kMaxPending = 64;
+constexpr size_t kMaxPath = 4096;
+char g_pending[kMaxPending][kMaxPath];
+std::atomic<int> g_pending_used[kMaxPending];
+
+int registerPending(const std::string& path) {
+  if (path.size() >= kMaxPath) return -1;
+  for (int i = 0; i < kMaxPending; ++i) {
+    int expected = 0;
+    if (g_pending_used[i].compare_exchange_strong(expected, 2)) {  // 2: being filled
+      std::memcpy(g_pending[i], path.c_str(), path.size() + 1);
+      g_pending_used[i].store(1);
+      return i;
+    }
+  }
+  return -1;  // more concurrent writes than slots: this one is not cleaned on a signal
+}
+
+void unregisterPending(int slot) {
+  if (slot >= 0) g_pending_used[slot].store(0);
+}
+
+extern "C" void removePendingAndReraise(int sig) {
+  for (int i = 0; i < kMaxPending; ++i)
+    if (g_pending_used[i].load() == 1) ::unlink(g_pending[i]);
+  ::signal(sig, SIG_DFL);
+  ::raise(sig);
+}
+
+// The process's umask, read once (umask() can only be read by setting it).
+mode_t processUmask() {
+  static const mode_t mask = [] {
+    const mode_t m = ::umask(0);
+    ::umask(m);
+    return m;
+  }();
+  return mask;
+}
 
 std::string directoryOf(const std::string& path) {
   const auto slash = path.find_last_of('/');
@@ -45,33 +89,43 @@ void writeFileAtomically(const std::string& path, const std::string& content, bo
   std::string tmp = directoryOf(path) + "/." + baseName(path) + ".tmp-XXXXXX";
   const int fd = ::mkstemp(tmp.data());
   if (fd < 0) throw IoError(path, IoError::Operation::Write, "cannot create a file in its directory: " + sysError());
+  const int slot = registerPending(tmp);
+  auto fail = [&](const std::string& what) {
+    const std::string why = sysError();
+    ::unlink(tmp.c_str());
+    unregisterPending(slot);
+    throw IoError(path, IoError::Operation::Write, what + why);
+  };
   const char* p = content.data();
   size_t left = content.size();
   while (left > 0) {
     const ssize_t n = ::write(fd, p, left);
     if (n < 0) {
       if (errno == EINTR) continue;
-      const std::string why = sysError();
       ::close(fd);
-      ::unlink(tmp.c_str());
-      throw IoError(path, IoError::Operation::Write, "write failed: " + why);
+      fail("write failed: ");
     }
     p += n;
     left -= static_cast<size_t>(n);
   }
   // mkstemp creates 0600; give the file the usual permissions.
-  const mode_t mask = ::umask(0);
-  ::umask(mask);
-  ::fchmod(fd, 0666 & ~mask);
-  if (::fsync(fd) != 0 || ::close(fd) != 0) {
-    const std::string why = sysError();
-    ::unlink(tmp.c_str());
-    throw IoError(path, IoError::Operation::Write, "write failed: " + why);
+  ::fchmod(fd, 0666 & ~processUmask());
+  if (::fsync(fd) != 0) {
+    ::close(fd);
+    fail("write failed: ");
   }
-  if (::rename(tmp.c_str(), path.c_str()) != 0) {
-    const std::string why = sysError();
-    ::unlink(tmp.c_str());
-    throw IoError(path, IoError::Operation::Write, "cannot replace: " + why);
+  if (::close(fd) != 0) fail("write failed: ");
+  if (::rename(tmp.c_str(), path.c_str()) != 0) fail("cannot replace: ");
+  unregisterPending(slot);
+}
+
+void installInterruptCleanup() {
+  for (int sig : {SIGINT, SIGTERM, SIGHUP}) {
+    struct sigaction sa {};
+    sa.sa_handler = removePendingAndReraise;
+    sigemptyset(&sa.sa_mask);
+    sa.sa_flags = 0;
+    ::sigaction(sig, &sa, nullptr);
   }
 }
 
@@ -92,9 +146,76 @@ std::string readFile(const std::string& path) {
   return ss.str();
 }
 
+long long maxImagePixels() {
+  const char* env = std::getenv("CATAGEO_MAX_PIXELS");
+  if (env && *env) {
+    char* end = nullptr;
+    const long long v = std::strtoll(env, &end, 10);
+    if (end && *end == '\0' && v > 0) return v;
+  }
+  return 64LL * 1024 * 1024;
+}
+
+namespace {
+
+unsigned be16(const std::string& b, size_t i) {
+  return (static_cast<unsigned char>(b[i]) << 8) | static_cast<unsigned char>(b[i + 1]);
+}
+unsigned long be32(const std::string& b, size_t i) { return (static_cast<unsigned long>(be16(b, i)) << 16) | be16(b, i + 2); }
+
+// The size a PNG or JPEG declares in its header; false for other formats
+// or a header too short to tell.
+bool declaredSize(const std::string& b, unsigned long& w, unsigned long& h) {
+  if (b.size() >= 24 && b.compare(0, 8, "\x89PNG\r\n\x1a\n") == 0 && b.compare(12, 4, "IHDR") == 0) {
+    w = be32(b, 16);
+    h = be32(b, 20);
+    return true;
+  }
+  if (b.size() >= 4 && static_cast<unsigned char>(b[0]) == 0xFF && static_cast<unsigned char>(b[1]) == 0xD8) {
+    size_t i = 2;
+    while (i + 9 < b.size()) {
+      if (static_cast<unsigned char>(b[i]) != 0xFF) return false;
+      const unsigned char m = static_cast<unsigned char>(b[i + 1]);
+      if (m == 0xFF) {  // fill byte
+        ++i;
+        continue;
+      }
+      const unsigned len = be16(b, i + 2);
+      if (m >= 0xC0 && m <= 0xCF && m != 0xC4 && m != 0xC8 && m != 0xCC) {  // a start of frame
+        h = be16(b, i + 5);
+        w = be16(b, i + 7);
+        return true;
+      }
+      if (len < 2) return false;
+      i += 2 + len;
+    }
+  }
+  return false;
+}
+
+}  // namespace
+
 cv::Mat readImage(const std::string& path, int flags) {
   const std::string bytes = readFile(path);
   if (bytes.empty()) throw DataError(path, "", "empty file, not an image");
+  if (bytes.size() >= 2 && static_cast<unsigned char>(bytes[0]) == 0xFF &&
+      static_cast<unsigned char>(bytes[1]) == 0xD8) {
+    // libjpeg "recovers" a truncated file with grey: refuse it instead.
+    size_t end = bytes.size();
+    while (end > 2 && bytes[end - 1] == '\0') --end;
+    if (end < 4 || static_cast<unsigned char>(bytes[end - 2]) != 0xFF ||
+        static_cast<unsigned char>(bytes[end - 1]) != 0xD9)
+      throw DataError(path, "", "truncated JPEG (no end-of-image marker)");
+  }
+  unsigned long w = 0, h = 0;
+  if (declaredSize(bytes, w, h)) {
+    const double pixels = static_cast<double>(w) * static_cast<double>(h);
+    if (w == 0 || h == 0) throw DataError(path, "", "the image declares a size of " + std::to_string(w) + "x" + std::to_string(h));
+    if (pixels > static_cast<double>(maxImagePixels()))
+      throw DataError(path, "", "the image declares " + std::to_string(w) + "x" + std::to_string(h) +
+                                    " pixels, over the limit of " + std::to_string(maxImagePixels()) +
+                                    " pixels; set CATAGEO_MAX_PIXELS to raise it");
+  }
   cv::Mat img;
   try {
     img = cv::imdecode(cv::Mat(1, static_cast<int>(bytes.size()), CV_8U, const_cast<char*>(bytes.data())), flags);

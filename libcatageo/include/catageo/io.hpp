@@ -17,12 +17,23 @@ namespace catageo {
 CATAGEO_EXPORT void writeFileAtomically(const std::string& path, const std::string& content,
                                         bool overwrite = true);
 
+/// Installs SIGINT, SIGTERM and SIGHUP handlers that remove the temporary
+/// files of writes in progress and then end the process as the signal
+/// would: an interrupted program leaves neither a half-written output nor
+/// a stray temporary file. For programs; a library user may prefer its own.
+CATAGEO_EXPORT void installInterruptCleanup();
+
 /// Reads a whole file ("-" reads stdin). Throws IoError naming the path.
 CATAGEO_EXPORT std::string readFile(const std::string& path);
 
+/// The largest image readImage decodes, in pixels: 64 Mpx, or the value of
+/// the environment variable CATAGEO_MAX_PIXELS.
+CATAGEO_EXPORT long long maxImagePixels();
+
 /// Reads an image with OpenCV (cv::IMREAD_* flags; "-" reads stdin).
 /// Throws IoError when the file cannot be read and DataError when it is not
-/// an image OpenCV can decode.
+/// an image OpenCV can decode, or when a PNG or JPEG declares more than
+/// maxImagePixels() (checked from its header, before anything is allocated).
 CATAGEO_EXPORT cv::Mat readImage(const std::string& path, int flags);
 
 /// Reads a free-space mask: an 8-bit grey image, non-zero = free (grey
