@@ -50,11 +50,7 @@ int run(const PlanCommand& o) {
                                std::to_string(path.length_px) + " px, min clearance " +
                                std::to_string(path.min_clearance) + " " + j["clearance"]["unit"].get<std::string>());
     if (o.common.json) {
-      nlohmann::json summary = j;
-      summary.erase("path");
-      summary.erase("path_floor_m");
-      summary.erase("velocity_profile");
-      std::cout << summary.dump(2) << "\n";
+      std::cout << pathSummaryJson(j).dump(2) << "\n";
     }
   }
   return kOk;

@@ -133,14 +133,15 @@ nlohmann::json runOne(const RunCommand& o, const UnifiedCamera& cam, const cv::M
   const bool floor = cam.parameters().floor_height > 0.0;
   const std::vector<std::vector<cv::Point2d>> both = {pr.pixels, pe.pixels};
   const std::vector<cv::Scalar> colours = {kRiemannianColour, kEuclideanColour};
+  const cv::Mat f1r = riemannian.clearanceMap(), f1e = euclidean.clearanceMap();  // rasterised once
   std::vector<std::pair<std::string, cv::Mat>> images = {
       {"mask.png", free.mask},
       {"colour_distance.tiff", free.distance},
       {"colour_distance.png", colourMap(free.distance, {}, {})},
-      {"clearance_riemannian.tiff", riemannian.clearanceMap()},
-      {"clearance_riemannian.png", colourMap(riemannian.clearanceMap(), {pr.pixels}, {kRiemannianColour})},
-      {"clearance_euclidean.tiff", euclidean.clearanceMap()},
-      {"clearance_euclidean.png", colourMap(euclidean.clearanceMap(), {pe.pixels}, {kEuclideanColour})},
+      {"clearance_riemannian.tiff", f1r},
+      {"clearance_riemannian.png", colourMap(f1r, {pr.pixels}, {kRiemannianColour})},
+      {"clearance_euclidean.tiff", f1e},
+      {"clearance_euclidean.png", colourMap(f1e, {pe.pixels}, {kEuclideanColour})},
       {"potential_riemannian.tiff", f2r},
       {"potential_riemannian.png", colourMap(f2r, {pr.pixels}, {kRiemannianColour})},
       {"potential_euclidean.tiff", f2e},
@@ -177,15 +178,8 @@ nlohmann::json runOne(const RunCommand& o, const UnifiedCamera& cam, const cv::M
   stages["write"] = since(t);
 
   // The paper's figures 12 and 13: clearance along both paths.
-  auto summary = [](const nlohmann::json& j) {
-    nlohmann::json s = j;
-    s.erase("path");
-    s.erase("path_floor_m");
-    s.erase("velocity_profile");
-    return s;
-  };
-  report["riemannian"] = summary(jr);
-  report["euclidean"] = summary(je);
+  report["riemannian"] = pathSummaryJson(jr);
+  report["euclidean"] = pathSummaryJson(je);
   report["comparison"] = {
       {"metric", toString(pr.metric)},
       {"min_clearance_m", {{"riemannian", jr["clearance_m"]["min"]}, {"euclidean", je["clearance_m"]["min"]}}},

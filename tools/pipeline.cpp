@@ -122,6 +122,12 @@ nlohmann::json pathJson(const PlannedPath& p) {
   return j;
 }
 
+nlohmann::json pathSummaryJson(const nlohmann::json& path_json) {
+  nlohmann::json s = path_json;
+  for (const char* key : {"path", "path_floor_m", "velocity_profile"}) s.erase(key);
+  return s;
+}
+
 cv::Mat drawPaths(const cv::Mat& image, const std::vector<std::vector<cv::Point2d>>& paths,
                   const std::vector<cv::Scalar>& colours) {
   cv::Mat out;

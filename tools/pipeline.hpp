@@ -35,6 +35,10 @@ PathMetric pathMetricOf(const std::string& name, const UnifiedCamera& camera);
 /// clearance figures, velocity profile.
 nlohmann::json pathJson(const PlannedPath& path);
 
+/// pathJson without the per-point arrays (path, path_floor_m,
+/// velocity_profile): the figures of a path, for summaries.
+nlohmann::json pathSummaryJson(const nlohmann::json& path_json);
+
 /// A float map coloured (NaN black) with paths drawn on it, for people.
 cv::Mat colourMap(const cv::Mat& map, const std::vector<std::vector<cv::Point2d>>& paths,
                   const std::vector<cv::Scalar>& colours);
