@@ -11,6 +11,7 @@ add_library(catageo SHARED
   src/planning.cpp
   src/views.cpp
   src/io.cpp
+  src/image_header.cpp
 )
 add_library(catageo::catageo ALIAS catageo)
 

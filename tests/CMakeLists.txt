@@ -13,6 +13,7 @@ add_executable(catageo_tests
   test_views.cpp
   test_stress.cpp
   test_threads.cpp
+  test_io.cpp
 )
 target_link_libraries(catageo_tests PRIVATE catageo::catageo opencv_ccalib opencv_calib3d
   GTest::gtest GTest::gtest_main)

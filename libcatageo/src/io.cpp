@@ -2,6 +2,8 @@
 #include <catageo/error.hpp>
 #include <catageo/io.hpp>
 
+#include "image_header.hpp"
+
 #include <opencv2/core.hpp>
 #include <opencv2/imgcodecs.hpp>
 
@@ -10,6 +12,7 @@
 #include <cerrno>
 #include <csignal>
 #include <iostream>
+#include <limits>
 #include <cstring>
 #include <fstream>
 #include <sstream>
@@ -156,75 +159,51 @@ long long maxImagePixels() {
   return 64LL * 1024 * 1024;
 }
 
-namespace {
-
-unsigned be16(const std::string& b, size_t i) {
-  return (static_cast<unsigned char>(b[i]) << 8) | static_cast<unsigned char>(b[i + 1]);
-}
-unsigned long be32(const std::string& b, size_t i) { return (static_cast<unsigned long>(be16(b, i)) << 16) | be16(b, i + 2); }
-
-// The size a PNG or JPEG declares in its header; false for other formats
-// or a header too short to tell.
-bool declaredSize(const std::string& b, unsigned long& w, unsigned long& h) {
-  if (b.size() >= 24 && b.compare(0, 8, "\x89PNG\r\n\x1a\n") == 0 && b.compare(12, 4, "IHDR") == 0) {
-    w = be32(b, 16);
-    h = be32(b, 20);
-    return true;
-  }
-  if (b.size() >= 4 && static_cast<unsigned char>(b[0]) == 0xFF && static_cast<unsigned char>(b[1]) == 0xD8) {
-    size_t i = 2;
-    while (i + 9 < b.size()) {
-      if (static_cast<unsigned char>(b[i]) != 0xFF) return false;
-      const unsigned char m = static_cast<unsigned char>(b[i + 1]);
-      if (m == 0xFF) {  // fill byte
-        ++i;
-        continue;
-      }
-      const unsigned len = be16(b, i + 2);
-      if (m >= 0xC0 && m <= 0xCF && m != 0xC4 && m != 0xC8 && m != 0xCC) {  // a start of frame
-        h = be16(b, i + 5);
-        w = be16(b, i + 7);
-        return true;
-      }
-      if (len < 2) return false;
-      i += 2 + len;
-    }
-  }
-  return false;
-}
-
-}  // namespace
-
-cv::Mat readImage(const std::string& path, int flags) {
-  const std::string bytes = readFile(path);
-  if (bytes.empty()) throw DataError(path, "", "empty file, not an image");
-  if (bytes.size() >= 2 && static_cast<unsigned char>(bytes[0]) == 0xFF &&
-      static_cast<unsigned char>(bytes[1]) == 0xD8) {
+cv::Mat decodeImage(const std::string& bytes, const std::string& name, int flags) {
+  using detail::ImageFormat;
+  if (bytes.empty()) throw DataError(name, "", "empty file, not an image");
+  const ImageFormat format = detail::sniffFormat(bytes);
+  if (format == ImageFormat::Unknown)
+    throw DataError(name, "", "not an image in a format catageo reads (PNG, JPEG, TIFF, BMP, PNM, WebP)");
+  if (format == ImageFormat::Jpeg) {
     // libjpeg "recovers" a truncated file with grey: refuse it instead.
     size_t end = bytes.size();
     while (end > 2 && bytes[end - 1] == '\0') --end;
     if (end < 4 || static_cast<unsigned char>(bytes[end - 2]) != 0xFF ||
         static_cast<unsigned char>(bytes[end - 1]) != 0xD9)
-      throw DataError(path, "", "truncated JPEG (no end-of-image marker)");
+      throw DataError(name, "", "truncated JPEG (no end-of-image marker)");
   }
+  // The size is checked before a decoder allocates anything.
   unsigned long w = 0, h = 0;
-  if (declaredSize(bytes, w, h)) {
-    const double pixels = static_cast<double>(w) * static_cast<double>(h);
-    if (w == 0 || h == 0) throw DataError(path, "", "the image declares a size of " + std::to_string(w) + "x" + std::to_string(h));
-    if (pixels > static_cast<double>(maxImagePixels()))
-      throw DataError(path, "", "the image declares " + std::to_string(w) + "x" + std::to_string(h) +
-                                    " pixels, over the limit of " + std::to_string(maxImagePixels()) +
-                                    " pixels; set CATAGEO_MAX_PIXELS to raise it");
-  }
+  if (!detail::declaredSize(bytes, format, w, h))
+    throw DataError(name, "", std::string("not an image OpenCV can decode: its ") + detail::formatName(format) +
+                                  " header is truncated or malformed");
+  if (w == 0 || h == 0)
+    throw DataError(name, "", "the image declares a size of " + std::to_string(w) + "x" + std::to_string(h));
+  const double pixels = static_cast<double>(w) * static_cast<double>(h);
+  if (pixels > static_cast<double>(maxImagePixels()))
+    throw DataError(name, "", "the image declares " + std::to_string(w) + "x" + std::to_string(h) +
+                                  " pixels, over the limit of " + std::to_string(maxImagePixels()) +
+                                  " pixels; set CATAGEO_MAX_PIXELS to raise it");
+  if (bytes.size() > static_cast<size_t>(std::numeric_limits<int>::max()))
+    throw DataError(name, "", "the file is over 2 GiB");
   cv::Mat img;
   try {
     img = cv::imdecode(cv::Mat(1, static_cast<int>(bytes.size()), CV_8U, const_cast<char*>(bytes.data())), flags);
   } catch (const cv::Exception& e) {
-    throw DataError(path, "", "cannot decode the image: " + e.err);
+    throw DataError(name, "", "cannot decode the image: " + e.err);
   }
-  if (img.empty()) throw DataError(path, "", "not an image OpenCV can decode (or truncated)");
+  if (img.empty()) throw DataError(name, "", "not an image OpenCV can decode (or truncated)");
+  // A decoder may disagree with the header we read (several frames, a
+  // sub-image): the decoded size counts.
+  if (static_cast<double>(img.total()) > static_cast<double>(maxImagePixels()))
+    throw DataError(name, "", "the image has " + std::to_string(img.cols) + "x" + std::to_string(img.rows) +
+                                  " pixels, over the limit of " + std::to_string(maxImagePixels()) +
+                                  " pixels; set CATAGEO_MAX_PIXELS to raise it");
   return img;
 }
+
+cv::Mat readImage(const std::string& path, int flags) { return decodeImage(readFile(path), path, flags); }
 
 cv::Mat readMask(const std::string& path) {
   const cv::Mat m = readImage(path, cv::IMREAD_UNCHANGED);

@@ -30,10 +30,16 @@ CATAGEO_EXPORT std::string readFile(const std::string& path);
 /// the environment variable CATAGEO_MAX_PIXELS.
 CATAGEO_EXPORT long long maxImagePixels();
 
-/// Reads an image with OpenCV (cv::IMREAD_* flags; "-" reads stdin).
-/// Throws IoError when the file cannot be read and DataError when it is not
-/// an image OpenCV can decode, or when a PNG or JPEG declares more than
-/// maxImagePixels() (checked from its header, before anything is allocated).
+/// Decodes an encoded image held in memory with OpenCV (cv::IMREAD_* flags);
+/// `name` is the file or source named in errors. Reads PNG, JPEG, TIFF,
+/// BMP, PNM/PAM and WebP; their size is read from the header and refused
+/// beyond maxImagePixels() before anything is allocated. Throws DataError
+/// for other formats, malformed headers, truncated JPEGs and data OpenCV
+/// cannot decode.
+CATAGEO_EXPORT cv::Mat decodeImage(const std::string& bytes, const std::string& name, int flags);
+
+/// decodeImage of a file's content ("-" reads stdin). Throws IoError when
+/// the file cannot be read.
 CATAGEO_EXPORT cv::Mat readImage(const std::string& path, int flags);
 
 /// Reads a free-space mask: an 8-bit grey image, non-zero = free (grey
