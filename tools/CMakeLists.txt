@@ -12,6 +12,7 @@ add_executable(catageo_cli
   cmd_views.cpp
   cmd_run.cpp
   pipeline.cpp
+  run_frame.cpp
 )
 set_target_properties(catageo_cli PROPERTIES OUTPUT_NAME catageo)
 find_package(OpenCV 4 REQUIRED COMPONENTS imgproc imgcodecs videoio)

@@ -6,13 +6,11 @@
 #include "cli_common.hpp"
 #include "commands.hpp"
 #include "pipeline.hpp"
+#include "run_frame.hpp"
 
 #include <catageo/calibration.hpp>
 #include <catageo/error.hpp>
-#include <catageo/freespace.hpp>
 #include <catageo/io.hpp>
-#include <catageo/planning.hpp>
-#include <catageo/views.hpp>
 
 #include <opencv2/imgcodecs.hpp>
 #include <opencv2/videoio.hpp>
@@ -104,94 +102,24 @@ void progress(const Common& c, size_t done, size_t total) {
 
 // The whole method on one image; writes its outputs into dir, returns its report.
 nlohmann::json runOne(const RunCommand& o, const UnifiedCamera& cam, const cv::Mat& image, const fs::path& dir) {
-  nlohmann::json report;
-  nlohmann::json stages;
+  FrameSettings settings;
   const auto s = parseTuple(o.start, 2, "--start"), g = parseTuple(o.goal, 2, "--goal");
-  const cv::Point2d start(s[0], s[1]), goal(g[0], g[1]);
+  settings.start = {s[0], s[1]};
+  settings.goal = {g[0], g[1]};
+  settings.metric = o.metric;
+  settings.birdseye_scale = o.scale;
+  settings.birdseye_size = parseSize(o.birdseye_size, "--birdseye-size");
+  FrameResult result = processFrame(cam, image, settings);
 
-  auto t = Clock::now();
-  const FreeSpace free = extractFreeSpace(image, cam);
-  stages["freespace"] = since(t);
-
-  t = Clock::now();
-  PlanningOptions ro;
-  ro.metric = pathMetricOf(o.metric, cam);
-  const PathPlanner riemannian(free.mask, cam, ro);
-  cv::Mat f2r;
-  const PlannedPath pr = riemannian.plan(start, goal, f2r);
-  stages["plan_riemannian"] = since(t);
-
-  t = Clock::now();
-  PlanningOptions eo;
-  eo.metric = PathMetric::Euclidean;
-  const PathPlanner euclidean(free.mask, cam, eo);
-  cv::Mat f2e;
-  const PlannedPath pe = euclidean.plan(start, goal, f2e);
-  stages["plan_euclidean"] = since(t);
-
-  t = Clock::now();
-  const bool floor = cam.parameters().floor_height > 0.0;
-  const std::vector<std::vector<cv::Point2d>> both = {pr.pixels, pe.pixels};
-  const std::vector<cv::Scalar> colours = {kRiemannianColour, kEuclideanColour};
-  const cv::Mat f1r = riemannian.clearanceMap(), f1e = euclidean.clearanceMap();  // rasterised once
-  std::vector<std::pair<std::string, cv::Mat>> images = {
-      {"mask.png", free.mask},
-      {"colour_distance.tiff", free.distance},
-      {"colour_distance.png", colourMap(free.distance, {}, {})},
-      {"clearance_riemannian.tiff", f1r},
-      {"clearance_riemannian.png", colourMap(f1r, {pr.pixels}, {kRiemannianColour})},
-      {"clearance_euclidean.tiff", f1e},
-      {"clearance_euclidean.png", colourMap(f1e, {pe.pixels}, {kEuclideanColour})},
-      {"potential_riemannian.tiff", f2r},
-      {"potential_riemannian.png", colourMap(f2r, {pr.pixels}, {kRiemannianColour})},
-      {"potential_euclidean.tiff", f2e},
-      {"potential_euclidean.png", colourMap(f2e, {pe.pixels}, {kEuclideanColour})},
-      {"paths.png", drawPaths(image, both, colours)},
-  };
-  if (floor) {
-    const FloorPlane fp = FloorPlane::of(cam, 1e6);
-    const cv::Size bs = parseSize(o.birdseye_size, "--birdseye-size");
-    cv::Mat mx, my;
-    birdseyeMaps(cam, fp, bs, o.scale, mx, my);
-    const std::vector<std::vector<cv::Point2d>> top = {pathToBirdseye(pr.pixels, cam, fp, bs, o.scale),
-                                                       pathToBirdseye(pe.pixels, cam, fp, bs, o.scale)};
-    images.push_back({"birdseye.png", drawPaths(remapView(image, mx, my), top, colours)});
-    images.push_back({"birdseye_clearance.png",
-                      colourMap(remapView(riemannian.floorClearanceMap(), mx, my), top, colours)});
-  }
-  {
-    const cv::Size ps(1440, 240);
-    cv::Mat mx, my;
-    panoramaMaps(cam, ps, mx, my);
-    images.push_back({"panorama.png", drawPaths(remapView(image, mx, my),
-                                                {pathToPanorama(pr.pixels, cam, ps), pathToPanorama(pe.pixels, cam, ps)},
-                                                colours)});
-  }
-  stages["pictures"] = since(t);
-
-  t = Clock::now();
+  const auto t = Clock::now();
   fs::create_directories(dir);
-  for (const auto& [name, img] : images) writeImage((dir / name).string(), img, o.overwrite);
-  const nlohmann::json jr = pathJson(pr), je = pathJson(pe);
-  writeFileAtomically((dir / "path_riemannian.json").string(), jr.dump(2) + "\n", o.overwrite);
-  writeFileAtomically((dir / "path_euclidean.json").string(), je.dump(2) + "\n", o.overwrite);
-  stages["write"] = since(t);
-
-  // The paper's figures 12 and 13: clearance along both paths.
-  report["riemannian"] = pathSummaryJson(jr);
-  report["euclidean"] = pathSummaryJson(je);
-  report["comparison"] = {
-      {"metric", toString(pr.metric)},
-      {"min_clearance_m", {{"riemannian", jr["clearance_m"]["min"]}, {"euclidean", je["clearance_m"]["min"]}}},
-      {"mean_clearance_m", {{"riemannian", jr["clearance_m"]["mean"]}, {"euclidean", je["clearance_m"]["mean"]}}},
-      {"length_m", {{"riemannian", jr["length_m"]}, {"euclidean", je["length_m"]}}},
-      {"riemannian_keeps_more_clearance",
-       floor ? nlohmann::json(pr.min_clearance_m >= pe.min_clearance_m) : nlohmann::json(nullptr)}};
-  report["free_space"] = {{"threshold", free.threshold}, {"free_pixels", cv::countNonZero(free.mask)},
-                          {"holes", free.holes.size()}};
-  report["seconds"] = stages;
+  for (const auto& [name, img] : result.images) writeImage((dir / name).string(), img, o.overwrite);
+  writeFileAtomically((dir / "path_riemannian.json").string(), result.path_riemannian.dump(2) + "\n", o.overwrite);
+  writeFileAtomically((dir / "path_euclidean.json").string(), result.path_euclidean.dump(2) + "\n", o.overwrite);
+  nlohmann::json& report = result.report;
+  report["seconds"]["write"] = since(t);
   double total = 0;
-  for (const auto& [k, v] : stages.items()) total += v.get<double>();
+  for (const auto& [k, v] : report["seconds"].items()) total += v.get<double>();
   report["seconds"]["total"] = total;
   return report;
 }
