@@ -2,12 +2,15 @@
 //
 // Calibration files in the three formats, round trips, and malformed files
 // rejected with a message naming the file, the field and the problem.
+#include "bad_calibrations.hpp"
+
 #include <catageo/calibration.hpp>
 #include <catageo/error.hpp>
 #include <catageo/io.hpp>
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cstdio>
 #include <filesystem>
 
@@ -116,41 +119,27 @@ TEST(Calibration, MissingFileIsAnIoError) {
   }
 }
 
-struct BadCase {
-  const char* file;
-  const char* field;
-  const char* words;
-};
+using catageo::test::BadCalibration;
 
-class MalformedCalibration : public ::testing::TestWithParam<BadCase> {};
+class MalformedCalibration : public ::testing::TestWithParam<BadCalibration> {};
 
 TEST_P(MalformedCalibration, IsRejectedWithTheRightMessage) {
-  const BadCase c = GetParam();
+  const BadCalibration c = GetParam();
   const std::string msg = messageOf(c.file);
   if (*c.field) EXPECT_NE(msg.find(std::string("field '") + c.field + "'"), std::string::npos) << msg;
   EXPECT_NE(msg.find(c.words), std::string::npos) << msg;
 }
 
-INSTANTIATE_TEST_SUITE_P(
-    Files, MalformedCalibration,
-    ::testing::Values(BadCase{"missing_fy.yaml", "fy", "missing"},
-                      BadCase{"nan_xi.yaml", "xi", "finite"},
-                      BadCase{"inf_fx.yaml", "fx", "finite"},
-                      BadCase{"negative_xi.yaml", "xi", ">= 0"},
-                      BadCase{"singular_k.yaml", "fx", "singular"},
-                      BadCase{"string_xi.yaml", "xi", "must be a number, got a string"},
-                      BadCase{"float_width.yaml", "image_width", "integer"},
-                      BadCase{"blind_larger_than_rim.yaml", "blind_radius", "smaller than rim_radius"},
-                      BadCase{"negative_rim.yaml", "rim_radius", ">= 0"},
-                      BadCase{"short_distortion.yaml", "distortion", "must have 4 numbers"},
-                      BadCase{"wrong_model.yaml", "model", "unified"},
-                      BadCase{"unknown_format.yaml", "", "unknown calibration format"},
-                      BadCase{"empty.yaml", "", "empty"},
-                      BadCase{"not_yaml.yaml", "", "not a valid YAML"},
-                      BadCase{"kalibr_negative_xi.yaml", "cam0.intrinsics", "xi must be >= 0"},
-                      BadCase{"kalibr_pinhole.yaml", "cam0.camera_model", "omni"},
-                      BadCase{"omnidir_no_size.yaml", "image_height", "missing"}),
-    [](const ::testing::TestParamInfo<BadCase>& info) {
-      std::string n = info.param.file;
-      return n.substr(0, n.find('.'));
-    });
+INSTANTIATE_TEST_SUITE_P(Files, MalformedCalibration, ::testing::ValuesIn(catageo::test::badCalibrations()),
+                         catageo::test::badCalibrationName);
+
+TEST(MalformedCalibration, TheTableListsEveryFileOfTheCorpus) {
+  size_t files = 0;
+  for (const auto& e : std::filesystem::directory_iterator(kData + "/bad")) {
+    ++files;
+    const std::string name = e.path().filename().string();
+    const auto& all = catageo::test::badCalibrations();
+    EXPECT_TRUE(std::any_of(all.begin(), all.end(), [&](const BadCalibration& c) { return name == c.file; })) << name;
+  }
+  EXPECT_EQ(files, catageo::test::badCalibrations().size());
+}

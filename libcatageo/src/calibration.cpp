@@ -132,9 +132,29 @@ Value fromFileNode(const cv::FileNode& n) {
   return v;
 }
 
+// OpenCV's XML parser reports "(LINE): WHAT" in the exception's function
+// field and its own function's name as the error.
+std::string xmlParseError(const cv::Exception& e) {
+  const std::string& f = e.func;
+  const size_t close = f.find("): ");
+  if (!f.empty() && f[0] == '(' && close != std::string::npos)
+    return "line " + f.substr(1, close - 1) + ": " + f.substr(close + 3);
+  return e.err;
+}
+
+// Messages quote parsers, which may quote the file: keep them printable.
+std::string printable(std::string s) {
+  for (char& c : s)
+    if (static_cast<unsigned char>(c) < 0x20 || c == 0x7F) c = '?';
+  return s;
+}
+
 Value parseDocument(const std::string& text, const std::string& source) {
   const size_t start = text.find_first_not_of(" \t\r\n");
   if (start == std::string::npos) throw DataError(source, "", "empty calibration file");
+  for (const char c : text)
+    if (c == '\0' || (static_cast<unsigned char>(c) < 0x20 && c != '\t' && c != '\r' && c != '\n'))
+      throw DataError(source, "", "a binary file, not a calibration (YAML or OpenCV XML text)");
   if (text[start] == '<') {  // cv::omnidir calibrations are often saved as OpenCV XML
     try {
       cv::FileStorage fs(text.substr(start),
@@ -142,7 +162,7 @@ Value parseDocument(const std::string& text, const std::string& source) {
       if (!fs.isOpened()) throw DataError(source, "", "not a valid OpenCV XML file");
       return fromFileNode(fs.root());
     } catch (const cv::Exception& e) {
-      throw DataError(source, "", "not a valid OpenCV XML file: " + e.err);
+      throw DataError(source, "", "not a valid OpenCV XML file: " + printable(xmlParseError(e)));
     }
   }
   // OpenCV writes a non-standard "%YAML:1.0" directive line: drop it.
@@ -155,7 +175,7 @@ Value parseDocument(const std::string& text, const std::string& source) {
     return fromYaml(YAML::Load(yaml));
   } catch (const YAML::Exception& e) {
     throw DataError(source, "", "not a valid YAML file: line " + std::to_string(e.mark.line + 1) +
-                                    ": " + e.msg);
+                                    ": " + printable(e.msg));
   }
 }
 

@@ -1,0 +1,58 @@
+// SPDX-License-Identifier: GPL-3.0-or-later
+//
+// The corpus of malformed calibrations in data/bad, with the field and the
+// words their message must name. The library test and the CLI test both
+// walk it; a test checks the table lists every file of the folder.
+#pragma once
+
+#include <gtest/gtest.h>
+
+#include <ostream>
+#include <string>
+#include <vector>
+
+namespace catageo::test {
+
+struct BadCalibration {
+  const char* file;
+  const char* field;  // "" when the problem is the whole file
+  const char* words;
+};
+
+// Test names show the file, not the struct's bytes.
+inline void PrintTo(const BadCalibration& c, std::ostream* os) { *os << c.file; }
+
+inline const std::vector<BadCalibration>& badCalibrations() {
+  static const std::vector<BadCalibration> all = {
+      {"missing_fy.yaml", "fy", "missing"},
+      {"nan_xi.yaml", "xi", "finite"},
+      {"inf_fx.yaml", "fx", "finite"},
+      {"negative_xi.yaml", "xi", ">= 0"},
+      {"singular_k.yaml", "fx", "singular"},
+      {"string_xi.yaml", "xi", "must be a number, got a string"},
+      {"float_width.yaml", "image_width", "integer"},
+      {"blind_larger_than_rim.yaml", "blind_radius", "smaller than rim_radius"},
+      {"negative_rim.yaml", "rim_radius", ">= 0"},
+      {"short_distortion.yaml", "distortion", "must have 4 numbers"},
+      {"wrong_model.yaml", "model", "unified"},
+      {"unknown_format.yaml", "", "unknown calibration format"},
+      {"empty.yaml", "", "empty"},
+      {"not_yaml.yaml", "", "not a valid YAML"},
+      {"binary.yaml", "", "a binary file"},
+      {"truncated.xml", "", "not a valid OpenCV XML file: line 3"},
+      {"omnidir_no_matrix.xml", "camera_matrix", "missing"},
+      {"kalibr_negative_xi.yaml", "cam0.intrinsics", "xi must be >= 0"},
+      {"kalibr_pinhole.yaml", "cam0.camera_model", "omni"},
+      {"omnidir_no_size.yaml", "image_height", "missing"},
+  };
+  return all;
+}
+
+inline std::string badCalibrationName(const ::testing::TestParamInfo<BadCalibration>& info) {
+  std::string n = info.param.file;
+  for (char& c : n)
+    if (c == '.') c = '_';
+  return n;
+}
+
+}  // namespace catageo::test
