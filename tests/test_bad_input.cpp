@@ -2,6 +2,7 @@
 //
 // Broken images and requests given to the catageo binary: each ends with its
 // documented exit code, one message naming the input, and no output file.
+#include "bad_calibrations.hpp"
 #include "cli_fixture.hpp"
 
 #include <opencv2/imgcodecs.hpp>
@@ -128,5 +129,41 @@ TEST_F(Cli, BadRequests) {
           path("p.json"));
   EXPECT_EQ(r.code, 3);
   EXPECT_NE(r.err.find("empty"), std::string::npos) << r.err;
+  EXPECT_FALSE(fs::exists(path("p.json")));
+}
+
+namespace {
+
+class BadCalibrations : public Cli, public ::testing::WithParamInterface<catageo::test::BadCalibration> {};
+
+}  // namespace
+
+TEST_P(BadCalibrations, EndWithCode65AndNoOutput) {
+  // Through a command that writes: the calibration is refused before any output.
+  const catageo::test::BadCalibration c = GetParam();
+  const std::string out = path("free.png");
+  const Outcome r = run("freespace " + kSamples + "/scenes/corridor_indoor_hyperbolic.png --calib " +
+                        std::string(CATAGEO_TEST_DATA) + "/bad/" + c.file + " -o " + out);
+  EXPECT_EQ(r.code, 65) << r.err;
+  EXPECT_NE(r.err.find(c.file), std::string::npos) << "names the file: " << r.err;
+  if (*c.field) EXPECT_NE(r.err.find(std::string("field '") + c.field + "'"), std::string::npos) << r.err;
+  EXPECT_NE(r.err.find(c.words), std::string::npos) << r.err;
+  EXPECT_EQ(std::count(r.err.begin(), r.err.end(), '\n'), 1) << "one message: " << r.err;
+  EXPECT_FALSE(fs::exists(out));
+}
+
+INSTANTIATE_TEST_SUITE_P(Corpus, BadCalibrations, ::testing::ValuesIn(catageo::test::badCalibrations()),
+                         catageo::test::badCalibrationName);
+
+TEST_F(Cli, MeshesBeyondTheLimitEndWithCode65AndNoOutput) {
+  const std::string scene = kSamples + "/scenes/obstacles_indoor_parabolic";
+  const std::string cmd = "plan --mask " + scene + "_label.png --calib " + scene +
+                          ".yaml --start 558.8,190.9 --goal 213.0,276.2 --max-edge 0.5 -o " + path("p.json");
+  ::setenv("CATAGEO_MAX_MESH_VERTICES", "20000", 1);
+  const Outcome r = run(cmd);
+  ::unsetenv("CATAGEO_MAX_MESH_VERTICES");
+  EXPECT_EQ(r.code, 65) << r.err;
+  EXPECT_NE(r.err.find("over the limit of 20000 vertices"), std::string::npos) << r.err;
+  EXPECT_NE(r.err.find("CATAGEO_MAX_MESH_VERTICES"), std::string::npos) << r.err;
   EXPECT_FALSE(fs::exists(path("p.json")));
 }

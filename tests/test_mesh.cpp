@@ -157,3 +157,73 @@ TEST(Mesh, RejectsBrokenTopology) {
   const TriangleMesh ok(v, {{0, 2, 1}});  // clockwise input is reoriented
   EXPECT_GT(ok.area(0), 0.0);
 }
+
+namespace {
+
+// Runs f and returns the DataError's message ("" when nothing is thrown).
+template <class F>
+std::string dataErrorOf(F f) {
+  try {
+    f();
+  } catch (const DataError& e) {
+    return e.what();
+  }
+  return "";
+}
+
+}  // namespace
+
+TEST(MeshLimit, TheAreaEstimateIsALowerBound) {
+  // The estimate used to refuse before refinement may never exceed what the
+  // mesher really builds, or it would refuse meshes within the limit.
+  cv::Mat disc(400, 400, CV_8U, cv::Scalar(0));
+  cv::circle(disc, {200, 200}, 180, cv::Scalar(255), -1);
+  for (double e : {2.0, 4.0, 8.0}) {
+    CdtOptions o;
+    o.max_edge = e;
+    const TriangleMesh m = meshFromMask(disc, o);
+    const double least = 2.0 * cv::countNonZero(disc) / (std::sqrt(3.0) * e * e);
+    EXPECT_GE(static_cast<double>(m.vertexCount()), least) << e;
+    o.max_vertices = static_cast<long long>(m.vertexCount());
+    EXPECT_EQ(meshFromMask(disc, o).vertexCount(), m.vertexCount()) << "a limit equal to the size is enough";
+  }
+}
+
+TEST(MeshLimit, LargeMeshesAreRefusedWithHowToRaiseTheLimit) {
+  const cv::Mat full(600, 800, CV_8U, cv::Scalar(255));
+  CdtOptions o;
+  o.max_edge = 1.0;
+  o.max_vertices = 10000;
+  std::string msg = dataErrorOf([&] { meshFromMask(full, o); });
+  EXPECT_NE(msg.find("would have at least"), std::string::npos) << msg;
+  EXPECT_NE(msg.find("CATAGEO_MAX_MESH_VERTICES"), std::string::npos) << msg;
+  // Sizes that follow a metric are not estimated: refinement stops at the limit.
+  const MetricField m = MetricField::constant(cv::Matx22d(4, 0, 0, 4));
+  o.size_metric = &m;
+  o.max_edge = 4.0;
+  msg = dataErrorOf([&] { meshFromMask(full, o); });
+  EXPECT_NE(msg.find("reached 10000 vertices"), std::string::npos) << msg;
+  // The annulus too.
+  CdtOptions a;
+  a.max_edge = 0.5;
+  a.max_vertices = 1000;
+  const UnifiedCamera cam(catageo::test::baseParameters(15.0 / 17.0));
+  msg = dataErrorOf([&] { meshAnnulus(cam, a); });
+  EXPECT_NE(msg.find("over the limit of 1000 vertices"), std::string::npos) << msg;
+}
+
+TEST(MeshLimit, GridMeshesBeyondTheLimitAreRefusedBeforeAllocating) {
+  // 10^10 pixels: refused from the size alone, no 80 GB index allocated.
+  std::string msg = dataErrorOf([] { gridMesh(cv::Size(100000, 100000)); });
+  EXPECT_THROW(gridMesh(cv::Size(100000, 100000)), SizeLimitError);
+  EXPECT_NE(msg.find("10000000000 vertices"), std::string::npos) << msg;
+  ::setenv("CATAGEO_MAX_MESH_VERTICES", "1000", 1);
+  EXPECT_EQ(maxMeshVertices(), 1000);
+  msg = dataErrorOf([] { gridMesh(cv::Size(40, 30)); });
+  EXPECT_NE(msg.find("CATAGEO_MAX_MESH_VERTICES"), std::string::npos) << msg;
+  cv::Mat small(30, 40, CV_8U, cv::Scalar(0));
+  small(cv::Rect(0, 0, 20, 20)).setTo(255);
+  EXPECT_EQ(gridMesh(small.size(), small).vertexCount(), 400u) << "the mask's vertices count, not the image's";
+  ::unsetenv("CATAGEO_MAX_MESH_VERTICES");
+  EXPECT_EQ(maxMeshVertices(), 1LL << 24);
+}

@@ -24,6 +24,9 @@ DataError::DataError(std::string source, std::string field, const std::string& p
       source_(std::move(source)),
       field_(std::move(field)) {}
 
+SizeLimitError::SizeLimitError(std::string source, const std::string& problem, long long limit)
+    : DataError(std::move(source), "", problem), limit_(limit) {}
+
 IoError::IoError(std::string path, Operation operation, const std::string& problem)
     : Error(describe(path, "", problem)), path_(std::move(path)), operation_(operation) {}
 

@@ -182,9 +182,10 @@ cv::Mat decodeImage(const std::string& bytes, const std::string& name, int flags
     throw DataError(name, "", "the image declares a size of " + std::to_string(w) + "x" + std::to_string(h));
   const double pixels = static_cast<double>(w) * static_cast<double>(h);
   if (pixels > static_cast<double>(maxImagePixels()))
-    throw DataError(name, "", "the image declares " + std::to_string(w) + "x" + std::to_string(h) +
+    throw SizeLimitError(name, "the image declares " + std::to_string(w) + "x" + std::to_string(h) +
                                   " pixels, over the limit of " + std::to_string(maxImagePixels()) +
-                                  " pixels; set CATAGEO_MAX_PIXELS to raise it");
+                                  " pixels; set CATAGEO_MAX_PIXELS to raise it",
+                         maxImagePixels());
   if (bytes.size() > static_cast<size_t>(std::numeric_limits<int>::max()))
     throw DataError(name, "", "the file is over 2 GiB");
   cv::Mat img;
@@ -197,9 +198,10 @@ cv::Mat decodeImage(const std::string& bytes, const std::string& name, int flags
   // A decoder may disagree with the header we read (several frames, a
   // sub-image): the decoded size counts.
   if (static_cast<double>(img.total()) > static_cast<double>(maxImagePixels()))
-    throw DataError(name, "", "the image has " + std::to_string(img.cols) + "x" + std::to_string(img.rows) +
-                                  " pixels, over the limit of " + std::to_string(maxImagePixels()) +
-                                  " pixels; set CATAGEO_MAX_PIXELS to raise it");
+    throw SizeLimitError(name, "the image has " + std::to_string(img.cols) + "x" + std::to_string(img.rows) +
+                                   " pixels, over the limit of " + std::to_string(maxImagePixels()) +
+                                   " pixels; set CATAGEO_MAX_PIXELS to raise it",
+                         maxImagePixels());
   return img;
 }
 

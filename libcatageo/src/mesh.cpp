@@ -4,6 +4,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdlib>
 #include <limits>
 #include <sstream>
 
@@ -218,13 +219,29 @@ cv::Mat TriangleMesh::rasterize(const std::vector<double>& values, cv::Size size
   return out;
 }
 
+long long maxMeshVertices() {
+  const char* env = std::getenv("CATAGEO_MAX_MESH_VERTICES");
+  if (env && *env) {
+    char* end = nullptr;
+    const long long v = std::strtoll(env, &end, 10);
+    if (end && *end == '\0' && v > 0) return v;
+  }
+  return 1LL << 24;
+}
+
 TriangleMesh gridMesh(cv::Size size, cv::InputArray maskIn) {
   if (size.width < 2 || size.height < 2)
     throw InvalidArgument("grid mesh: the image must be at least 2x2 pixels");
   cv::Mat mask = maskIn.getMat();
   if (!mask.empty() && (mask.type() != CV_8U || mask.size() != size))
     throw InvalidArgument("grid mesh: the mask must be CV_8U and the size of the image");
-  std::vector<int> index(static_cast<size_t>(size.area()), -1);
+  const long long count = mask.empty() ? static_cast<long long>(size.width) * size.height : cv::countNonZero(mask);
+  if (count > maxMeshVertices())
+    throw SizeLimitError("grid mesh", "the pixel grid would have " + std::to_string(count) +
+                                          " vertices, over the limit of " + std::to_string(maxMeshVertices()) +
+                                          "; set CATAGEO_MAX_MESH_VERTICES to raise it",
+                         maxMeshVertices());
+  std::vector<int> index(static_cast<size_t>(size.width) * static_cast<size_t>(size.height), -1);
   std::vector<cv::Point2d> vertices;
   for (int y = 0; y < size.height; ++y)
     for (int x = 0; x < size.width; ++x)

@@ -127,6 +127,38 @@ void checkOptions(const CdtOptions& o) {
     throw InvalidArgument("mesh: shape_bound must be in (0, 0.125] (CGAL guarantees termination "
                           "only up to 0.125, about 20.7 degrees)");
   if (!(o.metric_scale > 0.0)) throw InvalidArgument("mesh: metric_scale must be > 0");
+  if (o.max_vertices < 0) throw InvalidArgument("mesh: max_vertices must be >= 0 (0: the default limit)");
+}
+
+long long vertexLimit(const CdtOptions& o) { return o.max_vertices > 0 ? o.max_vertices : maxMeshVertices(); }
+
+[[noreturn]] void tooManyVertices(const std::string& what, long long limit) {
+  throw SizeLimitError("mask", "the mesh " + what + ", over the limit of " + std::to_string(limit) +
+                                   " vertices; use a larger max_edge, or raise the limit with "
+                                   "CATAGEO_MAX_MESH_VERTICES (CdtOptions::max_vertices in C++)",
+                       limit);
+}
+
+// Refuses, before refinement, a region whose area needs more vertices than
+// the limit: a triangle whose longest edge is at most e has at most the
+// equilateral's area sqrt(3)/4 e^2, and a triangulation has about half as
+// many vertices as triangles, so at least 2 A / (sqrt(3) e^2) vertices.
+void checkEstimatedSize(double area, const CdtOptions& o) {
+  if (o.max_edge <= 0.0 || o.size_metric) return;
+  const double least = 2.0 * area / (std::sqrt(3.0) * o.max_edge * o.max_edge);
+  if (least > static_cast<double>(vertexLimit(o)))
+    tooManyVertices("would have at least " + std::to_string(static_cast<long long>(least)) + " vertices",
+                    vertexLimit(o));
+}
+
+// Refinement a step at a time, stopped when the mesh reaches the limit
+// (metric sizes or tiny features can need more than the estimate).
+template <class Mesher>
+void refine(Mesher& mesher, const CDT& cdt, const CdtOptions& o) {
+  mesher.init(true);
+  const auto limit = static_cast<CDT::size_type>(vertexLimit(o));
+  while (mesher.step_by_step_refine_mesh())
+    if (cdt.number_of_vertices() > limit) tooManyVertices("reached " + std::to_string(limit) + " vertices", limit);
 }
 
 // Refines a constrained triangulation whose polygons are inserted, and
@@ -136,13 +168,11 @@ TriangleMesh refineAndExtract(CDT& cdt, const CdtOptions& o) {
   if (o.size_metric) {
     CGAL::Delaunay_mesher_2<CDT, MetricSizeCriteria> mesher(
         cdt, MetricSizeCriteria(o.shape_bound, o.max_edge, o.size_metric, o.metric_scale));
-    mesher.init(true);
-    mesher.refine_mesh();
+    refine(mesher, cdt, o);
   } else {
-    using Criteria = CGAL::Delaunay_mesh_size_criteria_2<CDT>;
-    CGAL::Delaunay_mesher_2<CDT, Criteria> mesher(cdt, Criteria(o.shape_bound, o.max_edge));
-    mesher.init(true);
-    mesher.refine_mesh();
+    using Mesher = CGAL::Delaunay_mesher_2<CDT, CGAL::Delaunay_mesh_size_criteria_2<CDT>>;
+    Mesher mesher(cdt, CGAL::Delaunay_mesh_size_criteria_2<CDT>(o.shape_bound, o.max_edge));
+    refine(mesher, cdt, o);
   }
   std::unordered_map<CDT::Vertex_handle, int> index;
   std::vector<cv::Point2d> vertices;
@@ -193,6 +223,7 @@ TriangleMesh meshFromMask(cv::InputArray maskIn, const CdtOptions& o) {
   if (mask.empty()) throw DataError("mask", "", "the mask is empty");
   if (mask.type() != CV_8U) throw DataError("mask", "", "the mask must be 8-bit single-channel");
   cv::Mat binary = mask != 0;
+  checkEstimatedSize(cv::countNonZero(binary), o);
   std::vector<std::vector<cv::Point>> contours;
   std::vector<cv::Vec4i> hierarchy;
   cv::findContours(binary, contours, hierarchy, cv::RETR_CCOMP, cv::CHAIN_APPROX_NONE);
@@ -227,6 +258,7 @@ TriangleMesh meshAnnulus(const UnifiedCamera& camera, const CdtOptions& o) {
     CdtOptions mask_options = o;
     return meshFromMask(camera.domainMask(), mask_options);
   }
+  checkEstimatedSize(CV_PI * (rim * rim - p.blind_radius * p.blind_radius), o);
   CDT cdt;
   const double sag = std::max(0.05, std::min(0.25, o.simplify_tolerance));
   insertPolygon(cdt, circle(c, rim, sag));

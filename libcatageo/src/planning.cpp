@@ -117,6 +117,8 @@ PathPlanner::PathPlanner(cv::InputArray free_mask, const UnifiedCamera& camera, 
   if (cv::countNonZero(free) == 0) throw PlanningError(PlanningError::Reason::EmptyFreeSpace, "the free space is empty");
   try {
     d.mesh = meshFromMask(free, o.mesh);
+  } catch (const SizeLimitError&) {
+    throw;  // not a free-space problem
   } catch (const DataError&) {
     throw PlanningError(PlanningError::Reason::EmptyFreeSpace, "the free space has no region large enough to plan in");
   }

@@ -37,6 +37,18 @@ class CATAGEO_EXPORT DataError : public Error {
   std::string field_;
 };
 
+/// Input beyond a documented size limit (an image's pixels, a mesh's
+/// vertices), refused before the memory is allocated. The message says how
+/// to raise the limit; `limit()` is the limit that was exceeded.
+class CATAGEO_EXPORT SizeLimitError : public DataError {
+ public:
+  SizeLimitError(std::string source, const std::string& problem, long long limit);
+  long long limit() const noexcept { return limit_; }
+
+ private:
+  long long limit_;
+};
+
 /// A file could not be opened, read or written.
 class CATAGEO_EXPORT IoError : public Error {
  public:

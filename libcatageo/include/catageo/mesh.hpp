@@ -93,6 +93,11 @@ class CATAGEO_EXPORT TriangleMesh {
   std::vector<int> bucket_offset_, bucket_;
 };
 
+/// The largest mesh the meshers build, in vertices: 2^24 (about 16.8
+/// million; fast marching needs a few hundred bytes per vertex), or the
+/// value of the environment variable CATAGEO_MAX_MESH_VERTICES.
+CATAGEO_EXPORT long long maxMeshVertices();
+
 /// Options of the constrained Delaunay mesher.
 struct CdtOptions {
   double simplify_tolerance = 1.0;  ///< boundary simplification [px], <= 1
@@ -103,13 +108,18 @@ struct CdtOptions {
   /// metric's units measured at their midpoint (scaled by metric_scale).
   const MetricField* size_metric = nullptr;
   double metric_scale = 1.0;
+  /// The most vertices the mesh may have; 0 = maxMeshVertices(). Refused
+  /// before refinement when the area and max_edge imply more, and during
+  /// refinement when it reaches the limit.
+  long long max_vertices = 0;
 };
 
 /// The triangle mesh of a binary mask (8-bit, non-zero = inside): outer
 /// boundaries and holes traced, simplified within simplify_tolerance, used as
 /// constraints of a CGAL constrained Delaunay triangulation, refined by
 /// CGAL's Delaunay mesher; only faces inside the region are kept. Throws
-/// DataError when the mask has no region large enough.
+/// DataError when the mask has no region large enough, or when the mesh
+/// would exceed the vertex limit (the message says how to raise it).
 CATAGEO_EXPORT TriangleMesh meshFromMask(cv::InputArray mask, const CdtOptions& options = {});
 
 /// The mesh of the mirror annulus of a camera (rim and blind-spot circles).
@@ -118,7 +128,8 @@ CATAGEO_EXPORT TriangleMesh meshAnnulus(const UnifiedCamera& camera, const CdtOp
 /// The regular pixel grid: a vertex at every pixel centre where the mask is
 /// non-zero (every pixel when the mask is empty), each 2x2 block of inside
 /// vertices split into two triangles along alternating diagonals; the
-/// triangles of the other diagonals are its stencil triangles.
+/// triangles of the other diagonals are its stencil triangles. Throws
+/// DataError, before allocating, beyond maxMeshVertices() vertices.
 CATAGEO_EXPORT TriangleMesh gridMesh(cv::Size size, cv::InputArray mask = cv::noArray());
 
 /// Mesh quality figures.
