@@ -44,6 +44,8 @@ inline const std::vector<BadCalibration>& badCalibrations() {
       {"kalibr_negative_xi.yaml", "cam0.intrinsics", "xi must be >= 0"},
       {"kalibr_pinhole.yaml", "cam0.camera_model", "omni"},
       {"omnidir_no_size.yaml", "image_height", "missing"},
+      {"kalibr_huge_resolution.yaml", "cam0.resolution", "must be two positive integers"},
+      {"huge_image.yaml", "", "100000x100000 is over the limit of 67108864 pixels; set CATAGEO_MAX_PIXELS"},
   };
   return all;
 }

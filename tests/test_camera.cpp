@@ -263,6 +263,9 @@ TEST(Camera, RejectsInvalidParameters) {
   q = p; q.blind_radius = 300; bad(q);
   q = p; q.rim_radius = -1; bad(q);
   q = p; q.distortion[1] = NAN; bad(q);
+  // Beyond the pixel limit (images of that size would be refused too).
+  q = p; q.image_size = {100000, 100000};
+  EXPECT_THROW(UnifiedCamera{q}, SizeLimitError);
 }
 
 TEST(Floor, FloorPointIsOnTheFloorAndOnTheRay) {

@@ -348,7 +348,8 @@ CameraParameters readKalibr(const FieldReader& r) {
   p.cx = in[3];
   p.cy = in[4];
   const auto res = r.numbers("resolution", 2, 2);
-  if (!(res[0] >= 1 && res[1] >= 1) || res[0] != std::floor(res[0]) || res[1] != std::floor(res[1]))
+  if (!(res[0] >= 1 && res[1] >= 1 && res[0] <= 1e9 && res[1] <= 1e9) || res[0] != std::floor(res[0]) ||
+      res[1] != std::floor(res[1]))
     r.fail("resolution", "must be two positive integers");
   p.image_size = cv::Size(static_cast<int>(res[0]), static_cast<int>(res[1]));
   const std::string dist = r.has("distortion_model") ? r.text("distortion_model") : "none";
@@ -407,6 +408,13 @@ UnifiedCamera parseCalibration(const std::string& text, const std::string& sourc
     p = readKalibr(FieldReader(source, *cam, name + "."));
   }
   if (format) *format = found;
+  // The image the calibration describes must be one readImage would read.
+  const long long pixels = static_cast<long long>(p.image_size.width) * p.image_size.height;
+  if (pixels > maxImagePixels())
+    throw SizeLimitError(source, "the image size " + std::to_string(p.image_size.width) + "x" +
+                                     std::to_string(p.image_size.height) + " is over the limit of " +
+                                     std::to_string(maxImagePixels()) + " pixels; set CATAGEO_MAX_PIXELS to raise it",
+                         maxImagePixels());
   try {
     return UnifiedCamera(p);
   } catch (const InvalidArgument& e) {

@@ -1,6 +1,7 @@
 // SPDX-License-Identifier: GPL-3.0-or-later
 #include <catageo/camera.hpp>
 #include <catageo/error.hpp>
+#include <catageo/io.hpp>
 
 #include <algorithm>
 #include <cmath>
@@ -77,6 +78,11 @@ UnifiedCamera::UnifiedCamera(const CameraParameters& p) : p_(p) {
   require(p.image_size.width > 0 && p.image_size.height > 0,
           "image size must be positive (got " + std::to_string(p.image_size.width) + "x" +
               std::to_string(p.image_size.height) + ")");
+  if (static_cast<long long>(p.image_size.width) * p.image_size.height > maxImagePixels())
+    throw SizeLimitError("camera", "the image size " + std::to_string(p.image_size.width) + "x" +
+                                       std::to_string(p.image_size.height) + " is over the limit of " +
+                                       std::to_string(maxImagePixels()) + " pixels; set CATAGEO_MAX_PIXELS to raise it",
+                         maxImagePixels());
   require(finite(p.xi) && p.xi >= 0.0, "xi must be a finite number >= 0 (got " + num(p.xi) + ")");
   require(finite(p.fx) && finite(p.fy) && finite(p.cx) && finite(p.cy) && finite(p.skew),
           "camera matrix entries must be finite");

@@ -64,7 +64,8 @@ struct CameraParameters {
 /// safe to share between threads.
 class CATAGEO_EXPORT UnifiedCamera {
  public:
-  /// Validates the parameters; throws InvalidArgument naming the bad one.
+  /// Validates the parameters; throws InvalidArgument naming the bad one,
+  /// and SizeLimitError for an image of more than maxImagePixels() pixels.
   explicit UnifiedCamera(const CameraParameters& params);
 
   /// A camera built from its mirror: `lens_scale` is the lens focal length in
