@@ -15,6 +15,7 @@ endif()
 option(CATAGEO_BUILD_TOOLS "Build the catageo command-line tool" ON)
 option(CATAGEO_BUILD_TESTS "Build the GoogleTest suite" ON)
 option(CATAGEO_BUILD_BENCHMARKS "Build the Google Benchmark programs" OFF)
+option(CATAGEO_BUILD_FUZZERS "Build the libFuzzer targets (clang; the library gets fuzzer, ASan and UBSan instrumentation)" OFF)
 
 set(CMAKE_CXX_STANDARD 17)
 set(CMAKE_CXX_STANDARD_REQUIRED ON)
@@ -27,6 +28,16 @@ find_package(OpenCV 4 REQUIRED COMPONENTS core imgproc imgcodecs)
 find_package(CGAL 5 REQUIRED)
 find_package(Eigen3 3.3 REQUIRED NO_MODULE)
 find_package(yaml-cpp 0.7 REQUIRED)  # Kalibr's YAML is beyond cv::FileStorage's reader
+
+if(CATAGEO_BUILD_FUZZERS)
+  if(NOT CMAKE_CXX_COMPILER_ID STREQUAL "Clang")
+    message(FATAL_ERROR "CATAGEO_BUILD_FUZZERS needs clang: CC=clang CXX=clang++ cmake ...")
+  endif()
+  # Coverage for libFuzzer and sanitizers everywhere, the library included.
+  add_compile_options(-fsanitize=fuzzer-no-link,address,undefined -fno-sanitize-recover=undefined
+                      -fno-omit-frame-pointer)
+  add_link_options(-fsanitize=address,undefined)
+endif()
 
 add_subdirectory(libcatageo)
 
@@ -41,4 +52,9 @@ endif()
 
 if(CATAGEO_BUILD_BENCHMARKS)
   add_subdirectory(bench)
+endif()
+
+if(CATAGEO_BUILD_FUZZERS)
+  enable_testing()
+  add_subdirectory(tests/fuzz)
 endif()

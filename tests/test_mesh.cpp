@@ -147,6 +147,16 @@ TEST(CdtMesh, BadMasksAreDataErrors) {
   EXPECT_THROW(meshFromMask(dot), DataError);
   EXPECT_THROW(meshFromMask(discWithHole(), {2.0, 8.0}), InvalidArgument);
   EXPECT_THROW(meshFromMask(discWithHole(), {1.0, 0.1}), InvalidArgument);
+  // Found by fuzz_mesh: a one-pixel line kept by min_region_area = 0 gives
+  // only collinear constraints, a triangulation without faces.
+  cv::Mat line(16, 16, CV_8U, cv::Scalar(0));
+  line(cv::Rect(2, 2, 6, 1)).setTo(255);
+  CdtOptions keep_all;
+  keep_all.min_region_area = 0.0;
+  for (double tolerance : {0.0, 1.0}) {
+    keep_all.simplify_tolerance = tolerance;
+    EXPECT_THROW(meshFromMask(line, keep_all), DataError) << tolerance;
+  }
 }
 
 TEST(Mesh, RejectsBrokenTopology) {

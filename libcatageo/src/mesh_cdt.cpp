@@ -164,6 +164,9 @@ void refine(Mesher& mesher, const CDT& cdt, const CdtOptions& o) {
 // Refines a constrained triangulation whose polygons are inserted, and
 // returns its in-domain faces as a TriangleMesh.
 TriangleMesh refineAndExtract(CDT& cdt, const CdtOptions& o) {
+  // Collinear constraints only (a region that simplifies to a segment) give
+  // a triangulation without faces, and no infinite face to start from.
+  if (cdt.dimension() < 2) throw DataError("mask", "", "the region has no area to mesh");
   markDomain(cdt);
   if (o.size_metric) {
     CGAL::Delaunay_mesher_2<CDT, MetricSizeCriteria> mesher(

@@ -1,0 +1,2 @@
+camera:
+  focal: 300
