@@ -28,6 +28,7 @@ find_package(OpenCV 4 REQUIRED COMPONENTS core imgproc imgcodecs)
 find_package(CGAL 5 REQUIRED)
 find_package(Eigen3 3.3 REQUIRED NO_MODULE)
 find_package(yaml-cpp 0.7 REQUIRED)  # Kalibr's YAML is beyond cv::FileStorage's reader
+find_package(pugixml 1.11 REQUIRED)  # cv::FileStorage's XML reader crashes on malformed files
 
 if(CATAGEO_BUILD_FUZZERS)
   if(NOT CMAKE_CXX_COMPILER_ID STREQUAL "Clang")

@@ -31,7 +31,7 @@ target_include_directories(catageo
 # Public headers use OpenCV types only; CGAL and Eigen stay inside the library.
 target_link_libraries(catageo
   PUBLIC opencv_core
-  PRIVATE opencv_imgproc opencv_imgcodecs CGAL::CGAL Eigen3::Eigen yaml-cpp)
+  PRIVATE opencv_imgproc opencv_imgcodecs CGAL::CGAL Eigen3::Eigen yaml-cpp pugixml::pugixml)
 target_compile_options(catageo PRIVATE
   $<$<CXX_COMPILER_ID:GNU,Clang>:-Wall -Wextra -Wpedantic>)
 set_target_properties(catageo PROPERTIES

@@ -6,5 +6,5 @@ export DEBIAN_FRONTEND=noninteractive
 apt-get update -q
 apt-get install -y -q --no-install-recommends \
   build-essential cmake ninja-build pkg-config python3 \
-  libopencv-dev libcgal-dev libeigen3-dev libyaml-cpp-dev \
+  libopencv-dev libcgal-dev libeigen3-dev libyaml-cpp-dev libpugixml-dev \
   libgtest-dev libbenchmark-dev libcli11-dev nlohmann-json3-dev

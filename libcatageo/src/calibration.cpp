@@ -3,7 +3,12 @@
 #include <catageo/error.hpp>
 #include <catageo/io.hpp>
 
+#include <pugixml.hpp>
+#include <yaml-cpp/depthguard.h>
 #include <yaml-cpp/yaml.h>
+
+#include <algorithm>
+#include <iterator>
 
 #include <cctype>
 #include <cmath>
@@ -24,7 +29,7 @@ std::string num(double v) {
 
 // A parsed calibration document: the same small tree whether it came from
 // YAML (yaml-cpp: OpenCV's YAML reader cannot read Kalibr's block lists)
-// or from OpenCV XML (cv::FileStorage).
+// or from OpenCV XML (pugixml).
 struct Value {
   enum class Kind { None, Integer, Real, String, Seq, Map } kind = Kind::None;
   double number = 0.0;
@@ -112,34 +117,56 @@ Value fromYaml(const YAML::Node& n) {
   return v;
 }
 
-Value fromFileNode(const cv::FileNode& n) {
-  Value v;
-  if (n.isInt()) {
-    v.kind = Value::Kind::Integer;
-    v.number = static_cast<double>(n);
-  } else if (n.isReal()) {
-    v.kind = Value::Kind::Real;
-    v.number = static_cast<double>(n);
-  } else if (n.isString()) {
-    v = scalarValue(static_cast<std::string>(n), false);
-  } else if (n.isSeq()) {
-    v.kind = Value::Kind::Seq;
-    for (const cv::FileNode& item : n) v.items.push_back(fromFileNode(item));
-  } else if (n.isMap()) {
-    v.kind = Value::Kind::Map;
-    for (const cv::FileNode& item : n) v.fields.emplace_back(item.name(), fromFileNode(item));
-  }
-  return v;
+// 1-based line of a byte offset in text.
+int lineAt(const std::string& text, ptrdiff_t offset) {
+  const auto end = text.begin() + std::clamp<ptrdiff_t>(offset, 0, static_cast<ptrdiff_t>(text.size()));
+  return 1 + static_cast<int>(std::count(text.begin(), end, '\n'));
 }
 
-// OpenCV's XML parser reports "(LINE): WHAT" in the exception's function
-// field and its own function's name as the error.
-std::string xmlParseError(const cv::Exception& e) {
-  const std::string& f = e.func;
-  const size_t close = f.find("): ");
-  if (!f.empty() && f[0] == '(' && close != std::string::npos)
-    return "line " + f.substr(1, close - 1) + ": " + f.substr(close + 3);
-  return e.err;
+// OpenCV XML, read with pugixml into the same tree as YAML: an element with
+// element children is a mapping (a list when they are all <_>), one with
+// text a scalar, or a list of scalars when the text has several words.
+Value fromXml(const pugi::xml_node& n, const std::string& text, const std::string& source, int depth = 0) {
+  if (depth > 64) throw DataError(source, "", "nested more than 64 elements deep (line " +
+                                                  std::to_string(lineAt(text, n.offset_debug())) + ")");
+  Value v;
+  v.line = lineAt(text, n.offset_debug());
+  std::vector<pugi::xml_node> children;
+  for (const pugi::xml_node c : n.children())
+    if (c.type() == pugi::node_element) children.push_back(c);
+  if (!children.empty()) {
+    const bool list = std::all_of(children.begin(), children.end(),
+                                  [](const pugi::xml_node& c) { return std::string(c.name()) == "_"; });
+    v.kind = list ? Value::Kind::Seq : Value::Kind::Map;
+    for (const pugi::xml_node& c : children) {
+      if (list)
+        v.items.push_back(fromXml(c, text, source, depth + 1));
+      else
+        v.fields.emplace_back(c.name(), fromXml(c, text, source, depth + 1));
+    }
+    return v;
+  }
+  std::string content = n.child_value();
+  const size_t first = content.find_first_not_of(" \t\r\n"), last = content.find_last_not_of(" \t\r\n");
+  content = first == std::string::npos ? "" : content.substr(first, last - first + 1);
+  const int line = v.line;
+  if (content.size() >= 2 && content.front() == '"' && content.back() == '"') {
+    v = scalarValue(content.substr(1, content.size() - 2), true);
+  } else {
+    std::istringstream words(content);
+    std::vector<std::string> w{std::istream_iterator<std::string>(words), std::istream_iterator<std::string>()};
+    if (w.size() <= 1) {
+      v = scalarValue(w.empty() ? "" : w[0], false);
+    } else {
+      v.kind = Value::Kind::Seq;
+      for (const std::string& word : w) {
+        v.items.push_back(scalarValue(word, false));
+        v.items.back().line = line;
+      }
+    }
+  }
+  v.line = line;
+  return v;
 }
 
 // Messages quote parsers, which may quote the file: keep them printable.
@@ -155,15 +182,20 @@ Value parseDocument(const std::string& text, const std::string& source) {
   for (const char c : text)
     if (c == '\0' || (static_cast<unsigned char>(c) < 0x20 && c != '\t' && c != '\r' && c != '\n'))
       throw DataError(source, "", "a binary file, not a calibration (YAML or OpenCV XML text)");
-  if (text[start] == '<') {  // cv::omnidir calibrations are often saved as OpenCV XML
-    try {
-      cv::FileStorage fs(text.substr(start),
-                         cv::FileStorage::READ | cv::FileStorage::MEMORY | cv::FileStorage::FORMAT_XML);
-      if (!fs.isOpened()) throw DataError(source, "", "not a valid OpenCV XML file");
-      return fromFileNode(fs.root());
-    } catch (const cv::Exception& e) {
-      throw DataError(source, "", "not a valid OpenCV XML file: " + printable(xmlParseError(e)));
-    }
+  if (text[start] == '<') {
+    // cv::omnidir calibrations are often saved as OpenCV XML. pugixml, not
+    // cv::FileStorage, reads it: OpenCV 4.6's XML parser dereferences null
+    // on some malformed files (found by fuzz_calibration).
+    pugi::xml_document doc;
+    const pugi::xml_parse_result parsed = doc.load_buffer(text.data(), text.size());
+    if (!parsed)
+      throw DataError(source, "", "not a valid OpenCV XML file: line " + std::to_string(lineAt(text, parsed.offset)) +
+                                      ": " + parsed.description());
+    const pugi::xml_node root = doc.document_element();
+    if (std::string(root.name()) != "opencv_storage")
+      throw DataError(source, "", "not an OpenCV XML file: the root element is <" + printable(root.name()) +
+                                      ">, not <opencv_storage>");
+    return fromXml(root, text, source);
   }
   // OpenCV writes a non-standard "%YAML:1.0" directive line: drop it.
   std::string yaml = text;
@@ -173,6 +205,9 @@ Value parseDocument(const std::string& text, const std::string& source) {
   }
   try {
     return fromYaml(YAML::Load(yaml));
+  } catch (const YAML::DeepRecursion& e) {
+    throw DataError(source, "", "not a valid YAML file: line " + std::to_string(e.mark.line + 1) +
+                                    ": nested more than " + std::to_string(e.depth() - 1) + " levels deep");
   } catch (const YAML::Exception& e) {
     throw DataError(source, "", "not a valid YAML file: line " + std::to_string(e.mark.line + 1) +
                                     ": " + printable(e.msg));
