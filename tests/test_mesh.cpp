@@ -186,13 +186,16 @@ std::string dataErrorOf(F f) {
 TEST(MeshLimit, TheAreaEstimateIsALowerBound) {
   // The estimate used to refuse before refinement may never exceed what the
   // mesher really builds, or it would refuse meshes within the limit.
+  // The domain's area is that of the polygons through the boundary pixels'
+  // centres: half a pixel less all round than the pixel count.
   cv::Mat disc(400, 400, CV_8U, cv::Scalar(0));
   cv::circle(disc, {200, 200}, 180, cv::Scalar(255), -1);
+  const double r = 180.0;
   for (double e : {2.0, 4.0, 8.0}) {
     CdtOptions o;
     o.max_edge = e;
     const TriangleMesh m = meshFromMask(disc, o);
-    const double least = 2.0 * cv::countNonZero(disc) / (std::sqrt(3.0) * e * e);
+    const double least = 2.0 * CV_PI * r * r / (std::sqrt(3.0) * e * e);
     EXPECT_GE(static_cast<double>(m.vertexCount()), least) << e;
     o.max_vertices = static_cast<long long>(m.vertexCount());
     EXPECT_EQ(meshFromMask(disc, o).vertexCount(), m.vertexCount()) << "a limit equal to the size is enough";

@@ -224,7 +224,8 @@ long long maxMeshVertices() {
   if (env && *env) {
     char* end = nullptr;
     const long long v = std::strtoll(env, &end, 10);
-    if (end && *end == '\0' && v > 0) return v;
+    // Vertex indices are ints.
+    if (end && *end == '\0' && v > 0) return std::min<long long>(v, std::numeric_limits<int>::max());
   }
   return 1LL << 24;
 }

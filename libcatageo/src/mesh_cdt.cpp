@@ -226,13 +226,14 @@ TriangleMesh meshFromMask(cv::InputArray maskIn, const CdtOptions& o) {
   if (mask.empty()) throw DataError("mask", "", "the mask is empty");
   if (mask.type() != CV_8U) throw DataError("mask", "", "the mask must be 8-bit single-channel");
   cv::Mat binary = mask != 0;
-  checkEstimatedSize(cv::countNonZero(binary), o);
   std::vector<std::vector<cv::Point>> contours;
   std::vector<cv::Vec4i> hierarchy;
   cv::findContours(binary, contours, hierarchy, cv::RETR_CCOMP, cv::CHAIN_APPROX_NONE);
   CDT cdt;
   int polygons = 0;
-  for (const auto& contour : contours) {
+  double area = 0.0;  // of the domain: outer boundaries minus holes
+  for (size_t i = 0; i < contours.size(); ++i) {
+    const std::vector<cv::Point>& contour = contours[i];
     if (std::abs(cv::contourArea(contour)) < o.min_region_area) continue;
     std::vector<cv::Point> simple;
     if (o.simplify_tolerance > 0.0)
@@ -240,6 +241,8 @@ TriangleMesh meshFromMask(cv::InputArray maskIn, const CdtOptions& o) {
     else
       simple = contour;
     if (simple.size() < 3) continue;
+    // RETR_CCOMP: top-level contours are outer boundaries, their children holes.
+    area += (hierarchy[i][3] < 0 ? 1.0 : -1.0) * std::abs(cv::contourArea(simple));
     std::vector<cv::Point2d> poly(simple.begin(), simple.end());
     insertPolygon(cdt, poly);
     ++polygons;
@@ -247,6 +250,7 @@ TriangleMesh meshFromMask(cv::InputArray maskIn, const CdtOptions& o) {
   if (polygons == 0)
     throw DataError("mask", "", "no region of at least " + std::to_string(o.min_region_area) +
                                     " px^2 to mesh");
+  checkEstimatedSize(area, o);  // before refinement allocates
   return refineAndExtract(cdt, o);
 }
 

@@ -95,7 +95,8 @@ class CATAGEO_EXPORT TriangleMesh {
 
 /// The largest mesh the meshers build, in vertices: 2^24 (about 16.8
 /// million; fast marching needs a few hundred bytes per vertex), or the
-/// value of the environment variable CATAGEO_MAX_MESH_VERTICES.
+/// value of the environment variable CATAGEO_MAX_MESH_VERTICES (at most
+/// 2^31 - 1: vertex indices are ints).
 CATAGEO_EXPORT long long maxMeshVertices();
 
 /// Options of the constrained Delaunay mesher.
