@@ -21,7 +21,8 @@ target_compile_definitions(catageo_tests PRIVATE
   CATAGEO_TEST_DATA="${CMAKE_CURRENT_SOURCE_DIR}/data"
   CATAGEO_SAMPLE_DATA="${PROJECT_SOURCE_DIR}/data")
 include(GoogleTest)
-gtest_discover_tests(catageo_tests DISCOVERY_TIMEOUT 60)
+# A hang fails in ten minutes rather than at ctest's default 25.
+gtest_discover_tests(catageo_tests DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 600)
 
 if(CATAGEO_BUILD_TOOLS)
   add_executable(catageo_cli_tests test_cli.cpp test_bad_input.cpp)
@@ -34,7 +35,7 @@ if(CATAGEO_BUILD_TOOLS)
     CATAGEO_TEST_DATA="${CMAKE_CURRENT_SOURCE_DIR}/data"
     CATAGEO_SAMPLE_DATA="${PROJECT_SOURCE_DIR}/data")
   add_dependencies(catageo_cli_tests catageo_cli)
-  gtest_discover_tests(catageo_cli_tests DISCOVERY_TIMEOUT 60)
+  gtest_discover_tests(catageo_cli_tests DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 600)
   add_test(NAME cli_camera COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/cli/test_camera_cli.sh
     $<TARGET_FILE:catageo_cli> ${CMAKE_CURRENT_SOURCE_DIR}/data)
 endif()

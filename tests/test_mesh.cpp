@@ -8,6 +8,7 @@
 #include <catageo/mesh.hpp>
 
 #include <gtest/gtest.h>
+#include <opencv2/imgcodecs.hpp>
 #include <opencv2/imgproc.hpp>
 
 #include <cmath>
@@ -239,4 +240,23 @@ TEST(MeshLimit, GridMeshesBeyondTheLimitAreRefusedBeforeAllocating) {
   EXPECT_EQ(gridMesh(small.size(), small).vertexCount(), 400u) << "the mask's vertices count, not the image's";
   ::unsetenv("CATAGEO_MAX_MESH_VERTICES");
   EXPECT_EQ(maxMeshVertices(), 1LL << 24);
+}
+
+TEST(CdtMesh, CrossingSimplifiedBoundariesFallBackToTheTracedOnes) {
+  // Found by fuzz_mesh: simplified within 1 px, these boundaries cross; CGAL
+  // then split edges at their inexact intersection points without end.
+  const cv::Mat mask =
+      cv::imread(std::string(CATAGEO_TEST_DATA) + "/masks/crossing_simplified_boundaries.png", cv::IMREAD_GRAYSCALE);
+  ASSERT_FALSE(mask.empty());
+  CdtOptions simplified;
+  simplified.max_edge = 8.0;
+  simplified.simplify_tolerance = 1.0;
+  const TriangleMesh m = meshFromMask(mask, simplified);
+  // The same domain as the unsimplified boundaries: equal areas.
+  const TriangleMesh traced = meshFromMask(mask, {0.0, 8.0});
+  double a = 0.0, b = 0.0;
+  for (size_t t = 0; t < m.triangleCount(); ++t) a += m.area(static_cast<int>(t));
+  for (size_t t = 0; t < traced.triangleCount(); ++t) b += traced.area(static_cast<int>(t));
+  EXPECT_GT(a, 10.0);
+  EXPECT_NEAR(a, b, 1e-9 * b);
 }

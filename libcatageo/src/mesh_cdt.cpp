@@ -218,6 +218,49 @@ std::vector<cv::Point2d> circle(cv::Point2d c, double r, double sag) {
   return out;
 }
 
+// The region's boundaries and holes as polygons, simplified within
+// `tolerance`, and the domain's area (outer boundaries minus holes).
+struct Boundaries {
+  std::vector<std::vector<cv::Point2d>> polygons;
+  double area = 0.0;
+};
+
+Boundaries traceBoundaries(const cv::Mat& binary, double tolerance, double min_region_area) {
+  std::vector<std::vector<cv::Point>> contours;
+  std::vector<cv::Vec4i> hierarchy;
+  cv::findContours(binary, contours, hierarchy, cv::RETR_CCOMP, cv::CHAIN_APPROX_NONE);
+  Boundaries out;
+  for (size_t i = 0; i < contours.size(); ++i) {
+    const std::vector<cv::Point>& contour = contours[i];
+    if (std::abs(cv::contourArea(contour)) < min_region_area) continue;
+    std::vector<cv::Point> simple;
+    if (tolerance > 0.0)
+      cv::approxPolyDP(contour, simple, tolerance, true);
+    else
+      simple = contour;
+    if (simple.size() < 3) continue;
+    // RETR_CCOMP: top-level contours are outer boundaries, their children holes.
+    out.area += (hierarchy[i][3] < 0 ? 1.0 : -1.0) * std::abs(cv::contourArea(simple));
+    out.polygons.emplace_back(simple.begin(), simple.end());
+  }
+  return out;
+}
+
+// Inserts the polygons as constraints; false when constraints crossed, i.e.
+// CGAL had to add their intersection points.
+bool insertBoundaries(CDT& cdt, const Boundaries& b) {
+  std::vector<std::vector<CDT::Vertex_handle>> handles;
+  for (const auto& poly : b.polygons) {
+    handles.emplace_back();
+    for (const cv::Point2d& p : poly) handles.back().push_back(cdt.insert(Point(p.x, p.y)));
+  }
+  const auto points = cdt.number_of_vertices();
+  for (const auto& vh : handles)
+    for (size_t i = 0; i < vh.size(); ++i)
+      if (vh[i] != vh[(i + 1) % vh.size()]) cdt.insert_constraint(vh[i], vh[(i + 1) % vh.size()]);
+  return cdt.number_of_vertices() == points;
+}
+
 }  // namespace
 
 TriangleMesh meshFromMask(cv::InputArray maskIn, const CdtOptions& o) {
@@ -225,32 +268,21 @@ TriangleMesh meshFromMask(cv::InputArray maskIn, const CdtOptions& o) {
   const cv::Mat mask = maskIn.getMat();
   if (mask.empty()) throw DataError("mask", "", "the mask is empty");
   if (mask.type() != CV_8U) throw DataError("mask", "", "the mask must be 8-bit single-channel");
-  cv::Mat binary = mask != 0;
-  std::vector<std::vector<cv::Point>> contours;
-  std::vector<cv::Vec4i> hierarchy;
-  cv::findContours(binary, contours, hierarchy, cv::RETR_CCOMP, cv::CHAIN_APPROX_NONE);
-  CDT cdt;
-  int polygons = 0;
-  double area = 0.0;  // of the domain: outer boundaries minus holes
-  for (size_t i = 0; i < contours.size(); ++i) {
-    const std::vector<cv::Point>& contour = contours[i];
-    if (std::abs(cv::contourArea(contour)) < o.min_region_area) continue;
-    std::vector<cv::Point> simple;
-    if (o.simplify_tolerance > 0.0)
-      cv::approxPolyDP(contour, simple, o.simplify_tolerance, true);
-    else
-      simple = contour;
-    if (simple.size() < 3) continue;
-    // RETR_CCOMP: top-level contours are outer boundaries, their children holes.
-    area += (hierarchy[i][3] < 0 ? 1.0 : -1.0) * std::abs(cv::contourArea(simple));
-    std::vector<cv::Point2d> poly(simple.begin(), simple.end());
-    insertPolygon(cdt, poly);
-    ++polygons;
-  }
-  if (polygons == 0)
+  const cv::Mat binary = mask != 0;
+  Boundaries b = traceBoundaries(binary, o.simplify_tolerance, o.min_region_area);
+  if (b.polygons.empty())
     throw DataError("mask", "", "no region of at least " + std::to_string(o.min_region_area) +
                                     " px^2 to mesh");
-  checkEstimatedSize(area, o);  // before refinement allocates
+  CDT cdt;
+  if (!insertBoundaries(cdt, b) && o.simplify_tolerance > 0.0) {
+    // Simplified boundaries that cross meet at inexact intersection points,
+    // where Delaunay refinement can split edges forever (fuzz_mesh found
+    // one). The traced pixel-centre boundaries never cross: use them.
+    b = traceBoundaries(binary, 0.0, o.min_region_area);
+    cdt.clear();
+    insertBoundaries(cdt, b);
+  }
+  checkEstimatedSize(b.area, o);  // before refinement allocates
   return refineAndExtract(cdt, o);
 }
 

@@ -14,7 +14,7 @@ foreach(target calibration mesh run_image)
   target_link_options(fuzz_${target} PRIVATE -fsanitize=fuzzer)
   # Every committed input, once: a regression test of past findings.
   add_test(NAME fuzz_${target}_corpus
-    COMMAND fuzz_${target} -runs=0 ${CMAKE_CURRENT_SOURCE_DIR}/corpus/${target})
+    COMMAND fuzz_${target} -runs=0 -timeout=30 ${CMAKE_CURRENT_SOURCE_DIR}/corpus/${target})
 endforeach()
 
 # The image path runs the same code as `catageo run`.
