@@ -101,7 +101,7 @@ CATAGEO_EXPORT long long maxMeshVertices();
 
 /// Options of the constrained Delaunay mesher.
 struct CdtOptions {
-  double simplify_tolerance = 1.0;  ///< boundary simplification [px], <= 1
+  double simplify_tolerance = 1.0;  ///< boundary simplification [px], <= 1; none where it would make boundaries cross
   double max_edge = 8.0;            ///< CGAL size criterion: longest edge [px]; 0 = none
   double shape_bound = 0.125;       ///< CGAL shape bound B = 1/(4 sin^2 a): 0.125 = 20.7 deg
   double min_region_area = 4.0;     ///< drop components and holes smaller than this [px^2]
