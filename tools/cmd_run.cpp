@@ -38,8 +38,6 @@ struct RunCommand {
   bool overwrite = false;
 };
 
-using Clock = std::chrono::steady_clock;
-double since(Clock::time_point t) { return std::chrono::duration<double>(Clock::now() - t).count(); }
 
 bool isVideo(const std::string& path) {
   std::string ext = fs::path(path).extension().string();
@@ -117,7 +115,7 @@ nlohmann::json runOne(const RunCommand& o, const UnifiedCamera& cam, const cv::M
   writeFileAtomically((dir / "path_riemannian.json").string(), result.path_riemannian.dump(2) + "\n", o.overwrite);
   writeFileAtomically((dir / "path_euclidean.json").string(), result.path_euclidean.dump(2) + "\n", o.overwrite);
   nlohmann::json& report = result.report;
-  report["seconds"]["write"] = since(t);
+  report["seconds"]["write"] = secondsSince(t);
   double total = 0;
   for (const auto& [k, v] : report["seconds"].items()) total += v.get<double>();
   report["seconds"]["total"] = total;

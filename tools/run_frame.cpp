@@ -7,15 +7,7 @@
 #include <catageo/planning.hpp>
 #include <catageo/views.hpp>
 
-#include <chrono>
-
 namespace catageo::cli {
-namespace {
-
-using Clock = std::chrono::steady_clock;
-double since(Clock::time_point t) { return std::chrono::duration<double>(Clock::now() - t).count(); }
-
-}  // namespace
 
 FrameResult processFrame(const UnifiedCamera& cam, const cv::Mat& image, const FrameSettings& o) {
   FrameResult result;
@@ -25,7 +17,7 @@ FrameResult processFrame(const UnifiedCamera& cam, const cv::Mat& image, const F
 
   auto t = Clock::now();
   const FreeSpace free = extractFreeSpace(image, cam);
-  stages["freespace"] = since(t);
+  stages["freespace"] = secondsSince(t);
 
   t = Clock::now();
   PlanningOptions ro;
@@ -33,7 +25,7 @@ FrameResult processFrame(const UnifiedCamera& cam, const cv::Mat& image, const F
   const PathPlanner riemannian(free.mask, cam, ro);
   cv::Mat f2r;
   const PlannedPath pr = riemannian.plan(start, goal, f2r);
-  stages["plan_riemannian"] = since(t);
+  stages["plan_riemannian"] = secondsSince(t);
 
   t = Clock::now();
   PlanningOptions eo;
@@ -41,7 +33,7 @@ FrameResult processFrame(const UnifiedCamera& cam, const cv::Mat& image, const F
   const PathPlanner euclidean(free.mask, cam, eo);
   cv::Mat f2e;
   const PlannedPath pe = euclidean.plan(start, goal, f2e);
-  stages["plan_euclidean"] = since(t);
+  stages["plan_euclidean"] = secondsSince(t);
 
   t = Clock::now();
   const bool floor = cam.parameters().floor_height > 0.0;
@@ -81,7 +73,7 @@ FrameResult processFrame(const UnifiedCamera& cam, const cv::Mat& image, const F
         {"panorama.png", drawPaths(remapView(image, mx, my),
                                    {pathToPanorama(pr.pixels, cam, ps), pathToPanorama(pe.pixels, cam, ps)}, colours)});
   }
-  stages["pictures"] = since(t);
+  stages["pictures"] = secondsSince(t);
 
   result.path_riemannian = pathJson(pr);
   result.path_euclidean = pathJson(pe);

@@ -11,6 +11,7 @@
 #include <nlohmann/json.hpp>
 #include <opencv2/core.hpp>
 
+#include <chrono>
 #include <string>
 #include <utility>
 #include <vector>
@@ -30,6 +31,10 @@ struct FrameResult {
   nlohmann::json path_riemannian, path_euclidean;        ///< pathJson of both plans
   nlohmann::json report;  ///< comparison, free space, per-stage seconds (without writing)
 };
+
+using Clock = std::chrono::steady_clock;
+/// Wall time since t [s], for the report's per-stage timings.
+inline double secondsSince(Clock::time_point t) { return std::chrono::duration<double>(Clock::now() - t).count(); }
 
 /// Throws catageo::Error (PlanningError when there is no path).
 FrameResult processFrame(const UnifiedCamera& camera, const cv::Mat& image, const FrameSettings& settings);

@@ -3,6 +3,8 @@
 #include <catageo/error.hpp>
 #include <catageo/io.hpp>
 
+#include "limits.hpp"
+
 #include <pugixml.hpp>
 #include <yaml-cpp/depthguard.h>
 #include <yaml-cpp/yaml.h>
@@ -446,10 +448,8 @@ UnifiedCamera parseCalibration(const std::string& text, const std::string& sourc
   // The image the calibration describes must be one readImage would read.
   const long long pixels = static_cast<long long>(p.image_size.width) * p.image_size.height;
   if (pixels > maxImagePixels())
-    throw SizeLimitError(source, "the image size " + std::to_string(p.image_size.width) + "x" +
-                                     std::to_string(p.image_size.height) + " is over the limit of " +
-                                     std::to_string(maxImagePixels()) + " pixels; set CATAGEO_MAX_PIXELS to raise it",
-                         maxImagePixels());
+    detail::throwOverPixelLimit(source, "the image size " + std::to_string(p.image_size.width) + "x" +
+                                            std::to_string(p.image_size.height) + " is");
   try {
     return UnifiedCamera(p);
   } catch (const InvalidArgument& e) {

@@ -3,6 +3,8 @@
 #include <catageo/error.hpp>
 #include <catageo/io.hpp>
 
+#include "limits.hpp"
+
 #include <algorithm>
 #include <cmath>
 #include <limits>
@@ -79,10 +81,8 @@ UnifiedCamera::UnifiedCamera(const CameraParameters& p) : p_(p) {
           "image size must be positive (got " + std::to_string(p.image_size.width) + "x" +
               std::to_string(p.image_size.height) + ")");
   if (static_cast<long long>(p.image_size.width) * p.image_size.height > maxImagePixels())
-    throw SizeLimitError("camera", "the image size " + std::to_string(p.image_size.width) + "x" +
-                                       std::to_string(p.image_size.height) + " is over the limit of " +
-                                       std::to_string(maxImagePixels()) + " pixels; set CATAGEO_MAX_PIXELS to raise it",
-                         maxImagePixels());
+    detail::throwOverPixelLimit("camera", "the image size " + std::to_string(p.image_size.width) + "x" +
+                                              std::to_string(p.image_size.height) + " is");
   require(finite(p.xi) && p.xi >= 0.0, "xi must be a finite number >= 0 (got " + num(p.xi) + ")");
   require(finite(p.fx) && finite(p.fy) && finite(p.cx) && finite(p.cy) && finite(p.skew),
           "camera matrix entries must be finite");

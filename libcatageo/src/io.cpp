@@ -3,6 +3,7 @@
 #include <catageo/io.hpp>
 
 #include "image_header.hpp"
+#include "limits.hpp"
 
 #include <opencv2/core.hpp>
 #include <opencv2/imgcodecs.hpp>
@@ -149,14 +150,22 @@ std::string readFile(const std::string& path) {
   return ss.str();
 }
 
-long long maxImagePixels() {
-  const char* env = std::getenv("CATAGEO_MAX_PIXELS");
+long long detail::positiveFromEnvironment(const char* name, long long fallback) {
+  const char* env = std::getenv(name);
   if (env && *env) {
     char* end = nullptr;
     const long long v = std::strtoll(env, &end, 10);
     if (end && *end == '\0' && v > 0) return v;
   }
-  return 64LL * 1024 * 1024;
+  return fallback;
+}
+
+long long maxImagePixels() { return detail::positiveFromEnvironment("CATAGEO_MAX_PIXELS", 64LL * 1024 * 1024); }
+
+void detail::throwOverPixelLimit(const std::string& source, const std::string& subject) {
+  throw SizeLimitError(source, subject + " over the limit of " + std::to_string(maxImagePixels()) +
+                                   " pixels; set CATAGEO_MAX_PIXELS to raise it",
+                       maxImagePixels());
 }
 
 cv::Mat decodeImage(const std::string& bytes, const std::string& name, int flags) {
@@ -182,10 +191,7 @@ cv::Mat decodeImage(const std::string& bytes, const std::string& name, int flags
     throw DataError(name, "", "the image declares a size of " + std::to_string(w) + "x" + std::to_string(h));
   const double pixels = static_cast<double>(w) * static_cast<double>(h);
   if (pixels > static_cast<double>(maxImagePixels()))
-    throw SizeLimitError(name, "the image declares " + std::to_string(w) + "x" + std::to_string(h) +
-                                  " pixels, over the limit of " + std::to_string(maxImagePixels()) +
-                                  " pixels; set CATAGEO_MAX_PIXELS to raise it",
-                         maxImagePixels());
+    detail::throwOverPixelLimit(name, "the image declares " + std::to_string(w) + "x" + std::to_string(h) + " pixels,");
   if (bytes.size() > static_cast<size_t>(std::numeric_limits<int>::max()))
     throw DataError(name, "", "the file is over 2 GiB");
   cv::Mat img;
@@ -198,10 +204,8 @@ cv::Mat decodeImage(const std::string& bytes, const std::string& name, int flags
   // A decoder may disagree with the header we read (several frames, a
   // sub-image): the decoded size counts.
   if (static_cast<double>(img.total()) > static_cast<double>(maxImagePixels()))
-    throw SizeLimitError(name, "the image has " + std::to_string(img.cols) + "x" + std::to_string(img.rows) +
-                                   " pixels, over the limit of " + std::to_string(maxImagePixels()) +
-                                   " pixels; set CATAGEO_MAX_PIXELS to raise it",
-                         maxImagePixels());
+    detail::throwOverPixelLimit(name, "the image has " + std::to_string(img.cols) + "x" + std::to_string(img.rows) +
+                                          " pixels,");
   return img;
 }
 

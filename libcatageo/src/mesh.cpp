@@ -2,9 +2,10 @@
 #include <catageo/error.hpp>
 #include <catageo/mesh.hpp>
 
+#include "limits.hpp"
+
 #include <algorithm>
 #include <cmath>
-#include <cstdlib>
 #include <limits>
 #include <sstream>
 
@@ -220,14 +221,9 @@ cv::Mat TriangleMesh::rasterize(const std::vector<double>& values, cv::Size size
 }
 
 long long maxMeshVertices() {
-  const char* env = std::getenv("CATAGEO_MAX_MESH_VERTICES");
-  if (env && *env) {
-    char* end = nullptr;
-    const long long v = std::strtoll(env, &end, 10);
-    // Vertex indices are ints.
-    if (end && *end == '\0' && v > 0) return std::min<long long>(v, std::numeric_limits<int>::max());
-  }
-  return 1LL << 24;
+  // Vertex indices are ints.
+  return std::min<long long>(detail::positiveFromEnvironment("CATAGEO_MAX_MESH_VERTICES", 1LL << 24),
+                             std::numeric_limits<int>::max());
 }
 
 TriangleMesh gridMesh(cv::Size size, cv::InputArray maskIn) {

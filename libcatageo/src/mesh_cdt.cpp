@@ -198,16 +198,6 @@ TriangleMesh refineAndExtract(CDT& cdt, const CdtOptions& o) {
   return TriangleMesh(std::move(vertices), std::move(triangles));
 }
 
-void insertPolygon(CDT& cdt, const std::vector<cv::Point2d>& poly) {
-  std::vector<CDT::Vertex_handle> vh;
-  vh.reserve(poly.size());
-  for (const cv::Point2d& p : poly) vh.push_back(cdt.insert(Point(p.x, p.y)));
-  for (size_t i = 0; i < vh.size(); ++i) {
-    const auto a = vh[i], b = vh[(i + 1) % vh.size()];
-    if (a != b) cdt.insert_constraint(a, b);
-  }
-}
-
 std::vector<cv::Point2d> circle(cv::Point2d c, double r, double sag) {
   const int n = std::max(12, static_cast<int>(std::ceil(CV_PI / std::acos(1.0 - std::min(sag / r, 1.0)))));
   std::vector<cv::Point2d> out;
@@ -298,10 +288,12 @@ TriangleMesh meshAnnulus(const UnifiedCamera& camera, const CdtOptions& o) {
     return meshFromMask(camera.domainMask(), mask_options);
   }
   checkEstimatedSize(CV_PI * (rim * rim - p.blind_radius * p.blind_radius), o);
-  CDT cdt;
   const double sag = std::max(0.05, std::min(0.25, o.simplify_tolerance));
-  insertPolygon(cdt, circle(c, rim, sag));
-  if (p.blind_radius > 0.0) insertPolygon(cdt, circle(c, p.blind_radius, sag));
+  Boundaries b;
+  b.polygons.push_back(circle(c, rim, sag));
+  if (p.blind_radius > 0.0) b.polygons.push_back(circle(c, p.blind_radius, sag));
+  CDT cdt;
+  insertBoundaries(cdt, b);  // concentric circles: they never cross
   return refineAndExtract(cdt, o);
 }
 
