@@ -464,7 +464,7 @@ UnifiedCamera readCalibration(const std::string& path, CalibrationFormat* format
 std::string formatCalibration(const UnifiedCamera& camera) {
   const CameraParameters& p = camera.parameters();
   cv::FileStorage fs(".yaml", cv::FileStorage::WRITE | cv::FileStorage::MEMORY);
-  fs.writeComment("libcatageo calibration: unified sphere model (ALGORITHM.md section 1)");
+  fs.writeComment("libcatageo calibration: unified sphere model (docs/algorithm.md section 1)");
   fs << "model" << "unified";
   fs << "mirror" << toString(camera.mirrorType());
   fs << "image_width" << p.image_size.width << "image_height" << p.image_size.height;

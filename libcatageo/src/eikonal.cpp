@@ -1,6 +1,6 @@
 // SPDX-License-Identifier: GPL-3.0-or-later
 //
-// Kimmel–Sethian fast marching on triangle meshes (ALGORITHM.md section 5).
+// Kimmel–Sethian fast marching on triangle meshes (docs/algorithm.md section 5).
 #include <catageo/eikonal.hpp>
 
 #include <algorithm>

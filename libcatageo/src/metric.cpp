@@ -58,7 +58,7 @@ class SphereMetric final : public MetricImpl {
     cv::Matx22d dm_du;
     if (!cam_.pixelToNormalised(cv::Vec2d(u.x, u.y), m, &dm_du)) return false;
     // Closed form of J^T J for the lifting in normalised coordinates
-    // (ALGORITHM.md section 2).
+    // (docs/algorithm.md section 2).
     const double xi = cam_.xi(), q = 1.0 - xi * xi;
     const double x = m[0], y = m[1], r2 = x * x + y * y;
     const double disc = 1.0 + q * r2;

@@ -38,7 +38,7 @@ struct MirrorGeometry {
 };
 
 /// The sphere model's xi and the second parameter psi of a mirror
-/// (Barreto–Araújo table; ALGORITHM.md section 1).
+/// (Barreto–Araújo table; docs/algorithm.md section 1).
 struct MirrorParameters {
   double xi = 0.0;
   double psi = 1.0;
