@@ -102,6 +102,78 @@ void BM_SphereCdt(benchmark::State& state, const std::string& calib) {
       [&](const cv::Point2d& u) { return accuracy::greatCircleInside(cam, source, u); });
 }
 
+// The pixel lattice: the metric sampled once per camera (outside the
+// timing, as a camera loop would), then solves.
+struct GridCase {
+  UnifiedCamera camera;
+  cv::Mat domain;
+  GridMetric metric;
+  std::unique_ptr<GridFastMarching> solver;
+};
+
+GridCase& gridCase(const std::string& calib, bool whole_image, bool floor_metric) {
+  static std::map<std::string, std::unique_ptr<GridCase>> cases;
+  const std::string key = calib + (whole_image ? "/whole" : "/annulus") + (floor_metric ? "/floor" : "/sphere");
+  auto& c = cases[key];
+  if (!c) {
+    const UnifiedCamera cam = readCalibration(kCalib + calib);
+    const cv::Mat domain = whole_image ? cv::Mat(cam.imageSize(), CV_8U, cv::Scalar(255)) : cam.domainMask();
+    const MetricField G =
+        floor_metric ? MetricField::floor(cam, FloorPlane::of(cam, 5.0)) : MetricField::sphere(cam);
+    c = std::make_unique<GridCase>(GridCase{cam, domain, GridMetric(G, cam.imageSize(), domain), nullptr});
+    c->solver = std::make_unique<GridFastMarching>(c->metric);
+  }
+  return *c;
+}
+
+void gridSolveAndReport(benchmark::State& state, GridCase& c, const cv::Point2d& source,
+                        const std::function<double(const cv::Point2d&)>& exact,
+                        const std::function<bool(const cv::Point2d&)>& include) {
+  FastMarchingSummary s;
+  for (auto _ : state) {
+    // Sources are part of each solve: a new goal per plan.
+    c.solver->clearSources();
+    c.solver->addSourcePoint(source);
+    s = c.solver->solve();
+    benchmark::DoNotOptimize(c.solver->distance().data);
+  }
+  state.counters["vertices"] = static_cast<double>(s.accepted);
+  state.counters["vertices/s"] =
+      benchmark::Counter(static_cast<double>(s.accepted), benchmark::Counter::kIsIterationInvariantRate);
+  const auto st = accuracy::compareRaster(c.solver->distance(), c.domain, exact, {source}, 3.0, include, 11);
+  state.counters["mean_err_%"] = 100.0 * st.mean_relative;
+  state.counters["max_err_%"] = 100.0 * st.max_relative;
+  state.counters["bytes/vertex"] =
+      static_cast<double>(c.solver->memoryBytes() + c.metric.memoryBytes()) / c.camera.imageSize().area();
+}
+
+void BM_GridSphere(benchmark::State& state, const std::string& calib, bool whole) {
+  GridCase& c = gridCase(calib, whole, false);
+  const cv::Point2d source(500.0, 300.0);
+  gridSolveAndReport(
+      state, c, source, [&](const cv::Point2d& u) { return sphereAngle(c.camera, source, u); },
+      [&](const cv::Point2d& u) { return c.camera.inMirror(u) && accuracy::greatCircleInside(c.camera, source, u); });
+}
+
+void BM_GridFloor(benchmark::State& state, const std::string& calib) {
+  GridCase& c = gridCase(calib, false, true);
+  const FloorPlane floor = FloorPlane::of(c.camera, 5.0);
+  const cv::Point2d source(500.0, 300.0);
+  gridSolveAndReport(
+      state, c, source, [&](const cv::Point2d& u) { return floorDistance(c.camera, floor, source, u); },
+      [&](const cv::Point2d& u) { return accuracy::floorSegmentInside(c.camera, floor, source, u); });
+}
+
+// What a camera costs once: the sphere metric sampled on the whole grid.
+void BM_GridMetricSphere(benchmark::State& state) {
+  const UnifiedCamera cam = readCalibration(kCalib + "hyperbolic_800x600.yaml");
+  const MetricField Gs = MetricField::sphere(cam);
+  for (auto _ : state) {
+    GridMetric g(Gs, cam.imageSize());
+    benchmark::DoNotOptimize(&g);
+  }
+}
+
 void BM_SetupSphereGrid(benchmark::State& state) {
   const UnifiedCamera cam = readCalibration(kCalib + "hyperbolic_800x600.yaml");
   const TriangleMesh mesh = gridMesh(cam.imageSize());
@@ -143,6 +215,14 @@ BENCHMARK_CAPTURE(BM_FloorGrid, hyperbolic_annulus_5m, "hyperbolic_800x600.yaml"
 BENCHMARK_CAPTURE(BM_SphereCdt, hyperbolic_annulus, "hyperbolic_800x600.yaml")
     ->Arg(8)->Arg(4)->Arg(2)->Unit(benchmark::kMillisecond);
 BENCHMARK(BM_SetupSphereGrid)->Unit(benchmark::kMillisecond);
+BENCHMARK_CAPTURE(BM_GridSphere, hyperbolic_whole_800x600, "hyperbolic_800x600.yaml", true)
+    ->Unit(benchmark::kMillisecond);
+BENCHMARK_CAPTURE(BM_GridSphere, hyperbolic_annulus, "hyperbolic_800x600.yaml", false)
+    ->Unit(benchmark::kMillisecond);
+BENCHMARK_CAPTURE(BM_GridSphere, parabolic_annulus, "parabolic_800x600.yaml", false)
+    ->Unit(benchmark::kMillisecond);
+BENCHMARK_CAPTURE(BM_GridFloor, hyperbolic_annulus_5m, "hyperbolic_800x600.yaml")->Unit(benchmark::kMillisecond);
+BENCHMARK(BM_GridMetricSphere)->Unit(benchmark::kMillisecond);
 
 int main(int argc, char** argv) {
   benchmark::Initialize(&argc, argv);

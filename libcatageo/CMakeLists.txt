@@ -7,6 +7,7 @@ add_library(catageo SHARED
   src/mesh.cpp
   src/mesh_cdt.cpp
   src/eikonal.cpp
+  src/eikonal_grid.cpp
   src/freespace.cpp
   src/planning.cpp
   src/views.cpp

@@ -8,6 +8,7 @@ add_executable(catageo_tests
   test_metric.cpp
   test_mesh.cpp
   test_eikonal.cpp
+  test_eikonal_grid.cpp
   test_freespace.cpp
   test_planning.cpp
   test_views.cpp

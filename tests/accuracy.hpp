@@ -51,6 +51,40 @@ inline ErrorStats compare(const TriangleMesh& mesh, const std::vector<double>& D
   return s;
 }
 
+/// The same for a distance raster (CV_32F, one value per pixel centre, NaN
+/// where not computed), over every `stride`-th pixel of `domain` (CV_8U).
+inline ErrorStats compareRaster(const cv::Mat& D, const cv::Mat& domain,
+                                const std::function<double(const cv::Point2d&)>& exact,
+                                const std::vector<cv::Point2d>& sources, double exclusion,
+                                const std::function<bool(const cv::Point2d&)>& include = nullptr,
+                                size_t stride = 1) {
+  ErrorStats s;
+  double sum = 0.0;
+  size_t k = 0;
+  for (int y = 0; y < D.rows; ++y)
+    for (int x = 0; x < D.cols; ++x) {
+      if (!domain.empty() && !domain.at<uint8_t>(y, x)) continue;
+      if (k++ % stride) continue;
+      const cv::Point2d u(x, y);
+      bool near = false;
+      for (const auto& p : sources) near = near || std::hypot(u.x - p.x, u.y - p.y) <= exclusion;
+      if (near || (include && !include(u))) continue;
+      const double e = exact(u);
+      if (!std::isfinite(e) || e <= 0.0) continue;
+      const double d = D.at<float>(y, x);
+      if (!std::isfinite(d)) {
+        ++s.unreached;
+        continue;
+      }
+      const double r = std::abs(d - e) / e;
+      sum += r;
+      s.max_relative = std::max(s.max_relative, r);
+      ++s.compared;
+    }
+  s.mean_relative = s.compared ? sum / s.compared : 0.0;
+  return s;
+}
+
 /// True when the great-circle arc between the rays of two pixels is seen
 /// inside the camera's mirror all along: the sphere geodesic between them is
 /// then the arc, and its length the exact distance.

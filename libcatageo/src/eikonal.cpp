@@ -3,6 +3,8 @@
 // Kimmel–Sethian fast marching on triangle meshes (docs/algorithm.md section 5).
 #include <catageo/eikonal.hpp>
 
+#include "vertex_heap.hpp"
+
 #include <algorithm>
 #include <chrono>
 #include <cmath>
@@ -15,6 +17,7 @@ const char* toString(StopReason reason) {
     case StopReason::Exhausted: return "exhausted";
     case StopReason::MaxDistance: return "max-distance";
     case StopReason::TargetReached: return "target-reached";
+    case StopReason::Callback: return "callback";
   }
   return "unknown";
 }
@@ -51,73 +54,6 @@ enum : uint8_t { kFar = 0, kTrial = 1, kAccepted = 2, kInvalid = 3 };
 // Marks a dependent's triangle update in which the accepted vertex is x1.
 constexpr int kVIsFirst = 1 << 30;
 
-// 4-ary min-heap of vertices keyed by distance, with decrease-key: half
-// the depth of a binary heap. Keys live in the heap beside their vertex so
-// that sifting reads one array.
-class VertexHeap {
- public:
-  void reset(size_t n) {
-    heap_.clear();
-    pos_.assign(n, -1);
-  }
-  bool empty() const { return heap_.empty(); }
-  /// Inserts v, or lowers its key.
-  void push(int v, double key) {
-    int i = pos_[v];
-    if (i < 0) {
-      i = static_cast<int>(heap_.size());
-      heap_.push_back({key, v});
-    }
-    up(i, {key, v});
-  }
-  int pop() {
-    const int top = heap_[0].vertex;
-    pos_[top] = -1;
-    const Entry last = heap_.back();
-    heap_.pop_back();
-    if (!heap_.empty()) down(last);
-    return top;
-  }
-
- private:
-  struct Entry {
-    double key;
-    int vertex;
-  };
-  void up(int i, Entry e) {
-    while (i > 0) {
-      const int parent = (i - 1) >> 2;
-      if (heap_[parent].key <= e.key) break;
-      heap_[i] = heap_[parent];
-      pos_[heap_[i].vertex] = i;
-      i = parent;
-    }
-    heap_[i] = e;
-    pos_[e.vertex] = i;
-  }
-  // Sifts e down from the root.
-  void down(Entry e) {
-    const int n = static_cast<int>(heap_.size());
-    int i = 0;
-    for (;;) {
-      const int first = 4 * i + 1;
-      if (first >= n) break;
-      int c = first;
-      const int last = std::min(first + 4, n);
-      for (int j = first + 1; j < last; ++j)
-        if (heap_[j].key < heap_[c].key) c = j;
-      if (heap_[c].key >= e.key) break;
-      heap_[i] = heap_[c];
-      pos_[heap_[i].vertex] = i;
-      i = c;
-    }
-    heap_[i] = e;
-    pos_[e.vertex] = i;
-  }
-  std::vector<Entry> heap_;
-  std::vector<int> pos_;
-};
-
 struct FastMarchingData {
   TriangleMesh mesh;
   MetricField metric;
@@ -138,7 +74,7 @@ struct FastMarchingData {
   std::vector<uint8_t> is_vertex_source;  // by addSourceVertex or addBoundarySources
   std::vector<int> vertex_sources;
   std::vector<cv::Vec2d> grad;  // per-vertex gradient of the last solution
-  VertexHeap heap;
+  VertexHeap<double> heap;
   bool solved = false;
 
   FastMarchingData(const TriangleMesh& m, const MetricField& g) : mesh(m), metric(g) {}
@@ -566,6 +502,10 @@ FastMarchingSummary FastMarching::solve(const FastMarchingOptions& options) {
     }
     S[v] = detail::kAccepted;
     ++summary.accepted;
+    if (options.stop_when && options.stop_when(D[v])) {
+      summary.reason = StopReason::Callback;
+      break;
+    }
     if (target[0] >= 0 && S[target[0]] == detail::kAccepted && S[target[1]] == detail::kAccepted &&
         S[target[2]] == detail::kAccepted) {
       summary.reason = StopReason::TargetReached;

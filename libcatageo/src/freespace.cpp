@@ -71,25 +71,27 @@ FreeSpace extractFreeSpace(cv::InputArray imageIn, const UnifiedCamera& camera, 
   if (!(o.max_distance > 0.0)) throw InvalidArgument("free space: max_distance must be > 0");
   if (o.threshold < 0.0) throw InvalidArgument("free space: threshold must be >= 0");
 
-  const MetricField metric = o.hybrid_lambda > 0.0
-                                 ? MetricField::hybrid(camera, image, o.hybrid_lambda, o.colour.tensor)
-                                 : MetricField::colour(image, o.colour);
   const cv::Mat domain = camera.domainMask();
-  const TriangleMesh mesh = gridMesh(camera.imageSize(), domain);
-  FastMarching fm(mesh, metric);
+  const GridMetric metric =
+      o.hybrid_lambda > 0.0
+          ? GridMetric(MetricField::hybrid(camera, image, o.hybrid_lambda, o.colour.tensor), camera.imageSize(), domain)
+          : GridMetric::fromSamples(colourMetricFromTensor(structureTensor(image, o.colour.tensor), o.colour.epsilon,
+                                                           o.colour.scale, o.colour.max_anisotropy),
+                                    domain);
+  GridFastMarching fm(metric);
   // Seeds: the ring just outside the blind spot.
   const double r0 = camera.parameters().blind_radius, r1 = r0 + o.seed_margin;
-  const auto& X = mesh.vertices();
-  for (int v = 0; v < static_cast<int>(X.size()); ++v) {
-    const double r = camera.radius(X[v]);
-    if (r > r0 && r <= r1) fm.addSourceVertex(v, 0.0);
-  }
+  for (int y = 0; y < domain.rows; ++y)
+    for (int x = 0; x < domain.cols; ++x) {
+      const double r = camera.radius({double(x), double(y)});
+      if (r > r0 && r <= r1 && domain.at<uint8_t>(y, x)) fm.addSourcePixel({x, y}, 0.0);
+    }
   FastMarchingOptions fo;
   fo.max_distance = o.max_distance;
   fm.solve(fo);
 
   FreeSpace out;
-  out.distance = fm.raster(camera.imageSize());
+  out.distance = fm.distance().clone();
   out.threshold = o.threshold > 0.0 ? o.threshold : automaticThreshold(out.distance, o.max_distance);
   cv::Mat mask = (out.distance <= out.threshold) & domain;  // NaN compares false
 

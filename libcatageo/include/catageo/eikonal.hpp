@@ -2,8 +2,9 @@
 //
 // Step 3b of the method: the Riemannian eikonal equation
 //     sqrt(∇D^T G^{-1} ∇D) = 1,   D = 0 on the sources,
-// solved on a triangle mesh by Kimmel–Sethian fast marching with a
-// per-vertex metric, and geodesics traced back along -G^{-1} ∇D.
+// solved by Kimmel–Sethian fast marching with a per-vertex metric, on a
+// triangle mesh (FastMarching) or on the pixel lattice (GridFastMarching),
+// and geodesics traced back along -G^{-1} ∇D.
 //
 //   // One-off
 //   std::vector<double> D = catageo::fastMarchingDistance(mesh, metric, {source});
@@ -12,6 +13,13 @@
 //   fm.addSourcePoint(source);
 //   catageo::FastMarchingSummary s = fm.solve();
 //   std::vector<cv::Point2d> path = fm.backtrack(target);
+//   // The pixel lattice: the metric sampled once per camera, solved per frame
+//   const catageo::GridMetric Gs(catageo::MetricField::sphere(camera), camera.imageSize(),
+//                                camera.domainMask());
+//   catageo::GridFastMarching grid(Gs);
+//   grid.addSourcePoint(source);
+//   grid.solve();
+//   cv::Mat D = grid.distance();   // CV_32F, NaN where not computed
 #pragma once
 
 #include <catageo/error.hpp>
@@ -21,6 +29,7 @@
 
 #include <opencv2/core.hpp>
 
+#include <functional>
 #include <limits>
 #include <memory>
 #include <optional>
@@ -33,7 +42,8 @@ namespace catageo {
 enum class StopReason {
   Exhausted,     ///< every vertex reachable from the sources was accepted
   MaxDistance,   ///< the front passed FastMarchingOptions::max_distance
-  TargetReached  ///< the target's triangle was accepted
+  TargetReached, ///< the target's triangle was accepted
+  Callback       ///< FastMarchingOptions::stop_when said so
 };
 
 CATAGEO_EXPORT const char* toString(StopReason reason);
@@ -42,8 +52,13 @@ struct FastMarchingOptions {
   /// Stop once the front passes this distance: only D <= max_distance is
   /// computed, everything beyond stays +inf.
   double max_distance = std::numeric_limits<double>::infinity();
-  /// Stop once the triangle containing this point is accepted.
+  /// Stop once the triangle containing this point is accepted (on the
+  /// lattice: the 4x4 pixels around it, enough to backtrack from it).
   std::optional<cv::Point2d> target;
+  /// Called with each accepted distance, in increasing order; returning
+  /// true stops the march there (StopReason::Callback). For fronts that
+  /// decide online where to stop, such as free space's threshold.
+  std::function<bool(double)> stop_when;
 };
 
 /// What a solve did (Ceres-style report).
@@ -83,6 +98,8 @@ class CATAGEO_EXPORT GeodesicError : public Error {
 
 namespace detail {
 struct FastMarchingData;
+struct GridMetricData;
+struct GridFastMarchingData;
 }
 
 /// Kimmel–Sethian fast marching on a fixed mesh and metric. Construction
@@ -135,6 +152,107 @@ class CATAGEO_EXPORT FastMarching {
 
  private:
   std::unique_ptr<detail::FastMarchingData> d_;
+};
+
+/// A metric sampled at the pixel centres of an image, with what fast
+/// marching on the lattice derives from it alone (which stencil triangles
+/// are obtuse in the metric and how they split). Sample the camera metrics
+/// once per camera: immutable, cheap to copy, safe to share between threads.
+class CATAGEO_EXPORT GridMetric {
+ public:
+  GridMetric();
+  /// G at every pixel centre of `size` where `domain` (optional CV_8U, the
+  /// size of the image) is non-zero and G is defined, finite and positive
+  /// definite. The field is kept for the exact lengths of point sources.
+  GridMetric(const MetricField& metric, cv::Size size, cv::InputArray domain = cv::noArray());
+  /// From samples (g11, g12, g22) per pixel, CV_32FC3 or CV_64FC3 (NaN or
+  /// not positive definite = outside), optionally restricted to `domain`.
+  static GridMetric fromSamples(cv::InputArray tensors, cv::InputArray domain = cv::noArray());
+
+  bool empty() const noexcept;
+  cv::Size size() const noexcept;
+  /// Pixels where the metric is defined.
+  size_t definedPixels() const noexcept;
+  /// CV_8U, 255 where the metric is defined.
+  cv::Mat domain() const;
+  /// The samples as CV_32FC3 (g11, g12, g22), NaN outside.
+  cv::Mat samples() const;
+  /// Stencil triangles obtuse in the metric, and of them those split into
+  /// acute ones (Kimmel–Sethian unfolding on the lattice).
+  size_t obtuseTriangles() const noexcept;
+  size_t unsplitTriangles() const noexcept;
+  size_t memoryBytes() const noexcept;
+
+ private:
+  friend class GridFastMarching;
+  explicit GridMetric(std::shared_ptr<const detail::GridMetricData> d);
+  std::shared_ptr<const detail::GridMetricData> d_;
+};
+
+/// Kimmel–Sethian fast marching on the pixel lattice: the same scheme as
+/// FastMarching on gridMesh() (a vertex per pixel centre, the eight
+/// 45-degree triangles around each as its stencil), without a mesh:
+/// neighbours by index arithmetic, float32 arrays, no allocation per solve.
+/// A triangle obtuse in the metric is split through the lattice point
+/// between its two edges (recursively, Stern–Brocot), so the update stays
+/// causal at any anisotropy. Each vertex is updated with its own metric.
+///
+/// Construction costs O(pixels) memory (about 13 bytes a pixel) and
+/// nothing else; one object per thread, any number on one GridMetric.
+class CATAGEO_EXPORT GridFastMarching {
+ public:
+  explicit GridFastMarching(const GridMetric& metric);
+  ~GridFastMarching();
+  GridFastMarching(GridFastMarching&&) noexcept;
+  GridFastMarching& operator=(GridFastMarching&&) noexcept;
+
+  const GridMetric& metric() const;
+  cv::Size size() const;
+  /// Marches in another metric from now on (buffers are reused when the
+  /// size is the same). Removes the sources.
+  void setMetric(const GridMetric& metric);
+  /// A speed W per pixel (CV_32F or CV_64F, > 0 where used): the next
+  /// solves march in G / W^2, the cost of a step divided by the speed.
+  /// Empty = 1 everywhere.
+  void setSpeed(cv::InputArray speed);
+  /// Restricts the next solves to region != 0 (CV_8U), within the metric's
+  /// domain. Empty = the whole domain.
+  void setRegion(cv::InputArray region);
+
+  /// Removes all sources and the last solution.
+  void clearSources();
+  /// Pixel p starts at distance d0 >= 0.
+  void addSourcePixel(const cv::Point& p, double d0 = 0.0);
+  /// A point source: the pixels of a metric ball around p spanning `radius`
+  /// px across its narrowest direction start at the metric length of the
+  /// straight segment from p (exact local distances). Throws
+  /// InvalidArgument where the metric is undefined at p.
+  void addSourcePoint(const cv::Point2d& p, double radius = FastMarching::kDefaultSourceRadius);
+  /// Every non-zero pixel of `mask` (CV_8U, the image's size) starts at 0.
+  void addSourceMask(cv::InputArray mask);
+  /// Every pixel of the marching domain (metric domain ∩ region) with an
+  /// 8-neighbour outside it starts at 0: the distance from its boundary.
+  void addBoundarySources();
+
+  /// Marches from the sources. Throws InvalidArgument without sources.
+  FastMarchingSummary solve(const FastMarchingOptions& options = {});
+
+  /// The distance per pixel after solve() (CV_32F, NaN where not
+  /// computed): a view of the solver's buffer, valid until the next solve
+  /// or metric change; clone() it to keep it.
+  cv::Mat distance() const;
+  /// Bilinear interpolation at p; NaN where a weighted pixel is not computed.
+  double distanceAt(const cv::Point2d& p) const;
+  /// The geodesic from p to the nearest source, along -G^{-1} ∇D (central
+  /// differences, bilinear between pixels) with Heun's method. Throws
+  /// GeodesicError when it cannot get there.
+  std::vector<cv::Point2d> backtrack(const cv::Point2d& p, const BacktrackOptions& options = {}) const;
+
+  /// Memory held by this solver (not counting the shared metric) [bytes].
+  size_t memoryBytes() const noexcept;
+
+ private:
+  std::unique_ptr<detail::GridFastMarchingData> d_;
 };
 
 /// One-off solve from point sources; summary (optional) says how it went.

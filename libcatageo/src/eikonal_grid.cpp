@@ -1,0 +1,971 @@
+// SPDX-License-Identifier: GPL-3.0-or-later
+//
+// Kimmel–Sethian fast marching on the pixel lattice (docs/algorithm.md
+// section 5, docs/eikonal.md). The lattice is padded by one pixel of
+// "outside" on every side, so the eight neighbours of any inside pixel are
+// index offsets with no bounds check.
+#include <catageo/eikonal.hpp>
+
+#include "vertex_heap.hpp"
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <limits>
+#include <sstream>
+
+namespace catageo {
+namespace detail {
+
+namespace {
+
+constexpr float kNaNf = std::numeric_limits<float>::quiet_NaN();
+constexpr double kInfD = std::numeric_limits<double>::infinity();
+
+// The eight lattice directions in angular order: triangle k of a pixel x
+// is (x; x + dir k, x + dir k+1), each a 45-degree angle at x.
+constexpr int kDx[8] = {1, 1, 0, -1, -1, -1, 0, 1};
+constexpr int kDy[8] = {0, 1, 1, 1, 0, -1, -1, -1};
+
+enum : uint8_t { kFar = 0, kTrial = 1, kAccepted = 2, kOutside = 3 };
+
+// Quadratic forms of the stencil as coefficients of (g11, g12, g22):
+// kEdge[j] gives |n_j|^2, and for triangle k with e = n_k, w = n_k+1 - n_k,
+// kTriA[k] gives w.G w and kTriB[k] e.G w (e.G e is kEdge[k]; |e x w| = 1).
+struct Form {
+  float c11, c12, c22;
+  float of(const float* g) const { return c11 * g[0] + c12 * g[1] + c22 * g[2]; }
+};
+constexpr Form edgeForm(int j) {
+  return {float(kDx[j] * kDx[j]), float(2 * kDx[j] * kDy[j]), float(kDy[j] * kDy[j])};
+}
+constexpr Form triA(int k) {
+  const int wx = kDx[(k + 1) & 7] - kDx[k], wy = kDy[(k + 1) & 7] - kDy[k];
+  return {float(wx * wx), float(2 * wx * wy), float(wy * wy)};
+}
+constexpr Form triB(int k) {
+  const int ex = kDx[k], ey = kDy[k], wx = kDx[(k + 1) & 7] - ex, wy = kDy[(k + 1) & 7] - ey;
+  return {float(ex * wx), float(ex * wy + ey * wx), float(ey * wy)};
+}
+constexpr Form kEdge[8] = {edgeForm(0), edgeForm(1), edgeForm(2), edgeForm(3),
+                           edgeForm(4), edgeForm(5), edgeForm(6), edgeForm(7)};
+constexpr Form kTriA[8] = {triA(0), triA(1), triA(2), triA(3), triA(4), triA(5), triA(6), triA(7)};
+constexpr Form kTriB[8] = {triB(0), triB(1), triB(2), triB(3), triB(4), triB(5), triB(6), triB(7)};
+
+struct Offset {
+  int dx, dy;
+};
+
+inline double dotG(const float* g, int ax, int ay, int bx, int by) {
+  return static_cast<double>(g[0]) * ax * bx + static_cast<double>(g[1]) * (ax * by + ay * bx) +
+         static_cast<double>(g[2]) * ay * by;
+}
+
+// Whether triangle k of a pixel with metric g is obtuse at the pixel. The
+// eight 45-degree angles come in opposite pairs (k, k + 4) of equal
+// obtuseness: e_k . G e_{k+1} for k = 0..3 is g11 + g12, g12 + g22,
+// g22 - g12, g11 - g12.
+inline bool obtuseAt(const float* g, int k) {
+  switch (k & 3) {
+    case 0: return g[0] + g[1] < 0.0f;
+    case 1: return g[1] + g[2] < 0.0f;
+    case 2: return g[2] - g[1] < 0.0f;
+    default: return g[0] - g[1] < 0.0f;
+  }
+}
+
+// The lattice vectors of the split of angle (a, b) obtuse in G, a and b
+// included, every consecutive pair acute (Stern–Brocot mediants, at most
+// kMaxSplitDepth levels deep; deeper angles stay obtuse and are skipped).
+constexpr int kMaxSplitDepth = 4;
+struct SplitSequence {
+  Offset v[(1 << kMaxSplitDepth) + 1];
+  int n = 0;
+  bool complete = true;
+};
+
+void splitInto(const float* g, Offset a, Offset b, int depth, SplitSequence& s) {
+  // s already ends with a; appends the inside of (a, b), then b.
+  if (dotG(g, a.dx, a.dy, b.dx, b.dy) >= 0.0 || depth == 0) {
+    if (depth == 0 && dotG(g, a.dx, a.dy, b.dx, b.dy) < 0.0) s.complete = false;
+    s.v[s.n++] = b;
+    return;
+  }
+  const Offset m{a.dx + b.dx, a.dy + b.dy};
+  splitInto(g, a, m, depth - 1, s);
+  splitInto(g, m, b, depth - 1, s);
+}
+
+SplitSequence splitTriangle(const float* g, int k) {
+  SplitSequence s;
+  s.v[s.n++] = {kDx[k], kDy[k]};
+  splitInto(g, {kDx[k], kDy[k]}, {kDx[(k + 1) & 7], kDy[(k + 1) & 7]}, kMaxSplitDepth, s);
+  return s;
+}
+
+bool spd(double g11, double g12, double g22) {
+  return std::isfinite(g11) && std::isfinite(g12) && std::isfinite(g22) && g11 > 0.0 &&
+         g11 * g22 - g12 * g12 > 0.0;
+}
+
+}  // namespace
+
+struct GridMetricData {
+  int width = 0, height = 0, stride = 0;  // padded rows hold width + 2 pixels
+  std::vector<float> g;                   // (g11, g12, g22) per padded pixel
+  std::vector<uint8_t> defined;           // per padded pixel
+  std::vector<uint8_t> obtuse;            // bit k: triangle k obtuse at the pixel
+  std::vector<uint8_t> has_far;           // some pixel depends on this one through a split
+  std::vector<std::pair<int32_t, int32_t>> far;  // (split vertex, dependent pixel), sorted
+  std::optional<MetricField> field;       // for exact point-source lengths
+  size_t defined_count = 0, obtuse_count = 0, unsplit_count = 0;
+
+  int index(int x, int y) const { return (y + 1) * stride + (x + 1); }
+  int column(int i) const { return i % stride - 1; }
+  int row(int i) const { return i / stride - 1; }
+  size_t padded() const { return static_cast<size_t>(stride) * (height + 2); }
+
+  void allocate(cv::Size size) {
+    if (size.width < 1 || size.height < 1) throw InvalidArgument("grid metric: the image is empty");
+    const long long n = (static_cast<long long>(size.width) + 2) * (size.height + 2);
+    if (n > std::numeric_limits<int32_t>::max())
+      throw SizeLimitError("grid metric", "the pixel lattice would have " + std::to_string(n) +
+                                              " vertices, over the 2^31 - 1 an index can hold",
+                           std::numeric_limits<int32_t>::max());
+    width = size.width;
+    height = size.height;
+    stride = width + 2;
+    g.assign(3 * padded(), kNaNf);
+    defined.assign(padded(), 0);
+  }
+
+  // Obtuse triangles and the pixels their splits reach: derived from the
+  // metric alone, once.
+  void deriveStencils() {
+    obtuse.assign(padded(), 0);
+    has_far.assign(padded(), 0);
+    far.clear();
+    defined_count = obtuse_count = unsplit_count = 0;
+    for (int y = 0; y < height; ++y)
+      for (int x = 0; x < width; ++x) {
+        const int i = index(x, y);
+        if (!defined[i]) continue;
+        ++defined_count;
+        const float* gi = &g[3 * i];
+        uint8_t bits = 0;
+        for (int k = 0; k < 8; ++k) {
+          if (!obtuseAt(gi, k)) continue;
+          bits |= uint8_t(1u << k);
+          ++obtuse_count;
+          const SplitSequence s = splitTriangle(gi, k);
+          if (!s.complete) ++unsplit_count;
+          for (int j = 1; j + 1 < s.n; ++j) {
+            const int rx = x + s.v[j].dx, ry = y + s.v[j].dy;
+            if (rx < 0 || ry < 0 || rx >= width || ry >= height) continue;
+            const int r = index(rx, ry);
+            if (!defined[r]) continue;
+            far.emplace_back(r, i);
+            has_far[r] = 1;
+          }
+        }
+        obtuse[i] = bits;
+      }
+    std::sort(far.begin(), far.end());
+    far.erase(std::unique(far.begin(), far.end()), far.end());
+  }
+
+  // G at p, bilinear between the pixel centres; false next to an undefined one.
+  bool interpolate(const cv::Point2d& p, double G[3]) const {
+    if (!(p.x >= 0.0 && p.y >= 0.0 && p.x <= width - 1.0 && p.y <= height - 1.0)) return false;
+    const int x0 = std::min(static_cast<int>(p.x), width - 1), y0 = std::min(static_cast<int>(p.y), height - 1);
+    const double ax = p.x - x0, ay = p.y - y0;
+    const double w[4] = {(1 - ax) * (1 - ay), ax * (1 - ay), (1 - ax) * ay, ax * ay};
+    const int idx[4] = {index(x0, y0), index(x0 + 1, y0), index(x0, y0 + 1), index(x0 + 1, y0 + 1)};
+    G[0] = G[1] = G[2] = 0.0;
+    for (int k = 0; k < 4; ++k) {
+      if (w[k] == 0.0) continue;
+      if (!defined[idx[k]]) return false;
+      for (int c = 0; c < 3; ++c) G[c] += w[k] * g[3 * idx[k] + c];
+    }
+    return true;
+  }
+
+  // The metric length of the segment a-b: the field's when there is one,
+  // else 3-point Gauss–Legendre on the bilinear samples; +inf outside.
+  double segmentLength(const cv::Point2d& a, const cv::Point2d& b) const {
+    if (field) return metricLength(*field, std::vector<cv::Point2d>{a, b});
+    static const double nodes[3] = {0.5 - 0.5 * std::sqrt(0.6), 0.5, 0.5 + 0.5 * std::sqrt(0.6)};
+    static const double weights[3] = {5.0 / 18.0, 8.0 / 18.0, 5.0 / 18.0};
+    const int pieces = std::max(1, static_cast<int>(std::ceil(std::hypot(b.x - a.x, b.y - a.y))));
+    const double dx = (b.x - a.x) / pieces, dy = (b.y - a.y) / pieces;
+    double total = 0.0;
+    for (int j = 0; j < pieces; ++j)
+      for (int k = 0; k < 3; ++k) {
+        double G[3];
+        if (!interpolate(a + (b - a) * ((j + nodes[k]) / pieces), G)) return kInfD;
+        total += weights[k] * std::sqrt(std::max(0.0, G[0] * dx * dx + 2.0 * G[1] * dx * dy + G[2] * dy * dy));
+      }
+    return total;
+  }
+};
+
+struct GridFastMarchingData {
+  GridMetric metric;
+  const GridMetricData* m = nullptr;
+  std::vector<float> dist;        // per padded pixel, NaN where not computed
+  std::vector<uint8_t> state;     // per padded pixel
+  std::vector<uint8_t> marchable; // kFar inside metric domain ∩ region, else kOutside
+  std::vector<float> inv_w2;      // 1 / W^2 per padded pixel; empty = no speed
+  std::vector<float> scaled;      // G / W^2, made at solve() when inv_w2 changed
+  bool scaled_dirty = true;
+  cv::Mat region;                 // CV_8U or empty
+  VertexHeap<float> heap;
+  std::vector<std::pair<int32_t, float>> sources;
+  std::vector<uint8_t> is_vertex_source;  // per padded pixel, for backtracking
+  std::vector<int32_t> vertex_sources;
+  std::vector<cv::Point2d> source_points;
+  size_t marchable_count = 0;
+  bool solved = false;
+
+  void resetMarchable() {
+    marchable.assign(m->padded(), kOutside);
+    marchable_count = 0;
+    const bool restricted = !region.empty();
+    for (int y = 0; y < m->height; ++y) {
+      const uint8_t* r = restricted ? region.ptr<uint8_t>(y) : nullptr;
+      for (int x = 0; x < m->width; ++x) {
+        const int i = m->index(x, y);
+        if (m->defined[i] && (!r || r[x])) {
+          marchable[i] = kFar;
+          ++marchable_count;
+        }
+      }
+    }
+  }
+};
+
+}  // namespace detail
+
+using detail::GridFastMarchingData;
+using detail::GridMetricData;
+using detail::kInfD;
+using detail::kNaNf;
+using detail::spd;
+
+// --- GridMetric ------------------------------------------------------------
+
+GridMetric::GridMetric() = default;
+GridMetric::GridMetric(std::shared_ptr<const GridMetricData> d) : d_(std::move(d)) {}
+
+namespace {
+
+cv::Mat checkedDomain(cv::InputArray domainIn, cv::Size size, const char* what) {
+  const cv::Mat domain = domainIn.getMat();
+  if (!domain.empty() && (domain.type() != CV_8U || domain.size() != size))
+    throw InvalidArgument(std::string(what) + ": the domain must be CV_8U and the size of the image");
+  return domain;
+}
+
+}  // namespace
+
+GridMetric::GridMetric(const MetricField& metric, cv::Size size, cv::InputArray domainIn) {
+  const cv::Mat domain = checkedDomain(domainIn, size, "grid metric");
+  auto d = std::make_shared<GridMetricData>();
+  d->allocate(size);
+  for (int y = 0; y < size.height; ++y) {
+    const uint8_t* dom = domain.empty() ? nullptr : domain.ptr<uint8_t>(y);
+    for (int x = 0; x < size.width; ++x) {
+      if (dom && !dom[x]) continue;
+      cv::Matx22d G;
+      if (!metric.evaluate(cv::Point2d(x, y), G)) continue;
+      const double g12 = 0.5 * (G(0, 1) + G(1, 0));
+      if (!spd(G(0, 0), g12, G(1, 1))) continue;
+      const int i = d->index(x, y);
+      d->g[3 * i] = static_cast<float>(G(0, 0));
+      d->g[3 * i + 1] = static_cast<float>(g12);
+      d->g[3 * i + 2] = static_cast<float>(G(1, 1));
+      d->defined[i] = 1;
+    }
+  }
+  d->field = metric;
+  d->deriveStencils();
+  d_ = std::move(d);
+}
+
+GridMetric GridMetric::fromSamples(cv::InputArray tensorsIn, cv::InputArray domainIn) {
+  const cv::Mat t = tensorsIn.getMat();
+  if (t.empty() || t.channels() != 3 || (t.depth() != CV_32F && t.depth() != CV_64F))
+    throw InvalidArgument("grid metric: expected a non-empty CV_32FC3 or CV_64FC3 image");
+  const cv::Mat domain = checkedDomain(domainIn, t.size(), "grid metric");
+  auto d = std::make_shared<GridMetricData>();
+  d->allocate(t.size());
+  for (int y = 0; y < t.rows; ++y) {
+    const uint8_t* dom = domain.empty() ? nullptr : domain.ptr<uint8_t>(y);
+    const float* tf = t.depth() == CV_32F ? t.ptr<float>(y) : nullptr;
+    const double* td = t.depth() == CV_64F ? t.ptr<double>(y) : nullptr;
+    for (int x = 0; x < t.cols; ++x) {
+      if (dom && !dom[x]) continue;
+      const double g11 = tf ? tf[3 * x] : td[3 * x], g12 = tf ? tf[3 * x + 1] : td[3 * x + 1],
+                   g22 = tf ? tf[3 * x + 2] : td[3 * x + 2];
+      if (!spd(g11, g12, g22)) continue;
+      const int i = d->index(x, y);
+      d->g[3 * i] = static_cast<float>(g11);
+      d->g[3 * i + 1] = static_cast<float>(g12);
+      d->g[3 * i + 2] = static_cast<float>(g22);
+      // float rounding may break positive definiteness of a near-singular G
+      d->defined[i] = spd(d->g[3 * i], d->g[3 * i + 1], d->g[3 * i + 2]) ? 1 : 0;
+    }
+  }
+  d->deriveStencils();
+  return GridMetric(std::move(d));
+}
+
+bool GridMetric::empty() const noexcept { return !d_; }
+cv::Size GridMetric::size() const noexcept { return d_ ? cv::Size(d_->width, d_->height) : cv::Size(); }
+size_t GridMetric::definedPixels() const noexcept { return d_ ? d_->defined_count : 0; }
+size_t GridMetric::obtuseTriangles() const noexcept { return d_ ? d_->obtuse_count : 0; }
+size_t GridMetric::unsplitTriangles() const noexcept { return d_ ? d_->unsplit_count : 0; }
+
+cv::Mat GridMetric::domain() const {
+  if (!d_) return {};
+  cv::Mat out(d_->height, d_->width, CV_8U);
+  for (int y = 0; y < d_->height; ++y)
+    for (int x = 0; x < d_->width; ++x) out.at<uint8_t>(y, x) = d_->defined[d_->index(x, y)] ? 255 : 0;
+  return out;
+}
+
+cv::Mat GridMetric::samples() const {
+  if (!d_) return {};
+  cv::Mat out(d_->height, d_->width, CV_32FC3);
+  for (int y = 0; y < d_->height; ++y)
+    for (int x = 0; x < d_->width; ++x) {
+      const float* g = &d_->g[3 * d_->index(x, y)];
+      out.at<cv::Vec3f>(y, x) = cv::Vec3f(g[0], g[1], g[2]);
+    }
+  return out;
+}
+
+size_t GridMetric::memoryBytes() const noexcept {
+  if (!d_) return 0;
+  return d_->g.capacity() * sizeof(float) + d_->defined.capacity() + d_->obtuse.capacity() +
+         d_->has_far.capacity() + d_->far.capacity() * sizeof(d_->far[0]);
+}
+
+// --- GridFastMarching -------------------------------------------------------
+
+GridFastMarching::GridFastMarching(const GridMetric& metric) : d_(std::make_unique<GridFastMarchingData>()) {
+  setMetric(metric);
+}
+
+GridFastMarching::~GridFastMarching() = default;
+GridFastMarching::GridFastMarching(GridFastMarching&&) noexcept = default;
+GridFastMarching& GridFastMarching::operator=(GridFastMarching&&) noexcept = default;
+
+const GridMetric& GridFastMarching::metric() const { return d_->metric; }
+cv::Size GridFastMarching::size() const { return d_->metric.size(); }
+
+void GridFastMarching::setMetric(const GridMetric& metric) {
+  if (metric.empty()) throw InvalidArgument("grid fast marching: the metric is empty");
+  GridFastMarchingData& d = *d_;
+  const bool same_size = d.m && metric.size() == d.metric.size();
+  d.metric = metric;
+  d.m = metric.d_.get();
+  d.scaled_dirty = true;
+  const size_t n = d.m->padded();
+  if (!same_size) {
+    d.dist.assign(n, kNaNf);
+    d.state.assign(n, detail::kOutside);
+    d.is_vertex_source.assign(n, 0);
+    d.heap.reset(n);
+    d.inv_w2.clear();
+    d.region.release();
+  }
+  d.resetMarchable();
+  clearSources();
+}
+
+void GridFastMarching::setSpeed(cv::InputArray speedIn) {
+  GridFastMarchingData& d = *d_;
+  const cv::Mat w = speedIn.getMat();
+  if (w.empty()) {
+    d.inv_w2.clear();
+    d.scaled.clear();
+    d.solved = false;
+    return;
+  }
+  if (w.channels() != 1 || (w.depth() != CV_32F && w.depth() != CV_64F) || w.size() != size())
+    throw InvalidArgument("grid fast marching: the speed must be CV_32F or CV_64F, one channel, the image's size");
+  d.inv_w2.assign(d.m->padded(), 1.0f);
+  for (int y = 0; y < w.rows; ++y)
+    for (int x = 0; x < w.cols; ++x) {
+      const double v = w.depth() == CV_32F ? w.at<float>(y, x) : w.at<double>(y, x);
+      // W <= 0 or NaN makes the pixel unreachable: an infinite cost
+      d.inv_w2[d.m->index(x, y)] = v > 0.0 ? static_cast<float>(1.0 / (v * v)) : INFINITY;
+    }
+  d.scaled_dirty = true;
+  d.solved = false;
+}
+
+void GridFastMarching::setRegion(cv::InputArray regionIn) {
+  GridFastMarchingData& d = *d_;
+  d.region = checkedDomain(regionIn, size(), "grid fast marching region").clone();
+  d.resetMarchable();
+  d.solved = false;
+}
+
+void GridFastMarching::clearSources() {
+  GridFastMarchingData& d = *d_;
+  d.sources.clear();
+  for (int32_t v : d.vertex_sources) d.is_vertex_source[v] = 0;
+  d.vertex_sources.clear();
+  d.source_points.clear();
+  d.solved = false;
+}
+
+void GridFastMarching::addSourcePixel(const cv::Point& p, double d0) {
+  GridFastMarchingData& d = *d_;
+  if (p.x < 0 || p.y < 0 || p.x >= d.m->width || p.y >= d.m->height)
+    throw InvalidArgument("grid fast marching: source pixel outside the image");
+  if (!(d0 >= 0.0) || !std::isfinite(d0))
+    throw InvalidArgument("fast marching: a source's initial distance must be finite and >= 0");
+  const int i = d.m->index(p.x, p.y);
+  d.sources.emplace_back(i, static_cast<float>(d0));
+  if (!d.is_vertex_source[i]) d.vertex_sources.push_back(i);
+  d.is_vertex_source[i] = 1;
+  d.solved = false;
+}
+
+void GridFastMarching::addSourceMask(cv::InputArray maskIn) {
+  const cv::Mat mask = checkedDomain(maskIn, size(), "grid fast marching source mask");
+  if (mask.empty()) throw InvalidArgument("grid fast marching: empty source mask");
+  for (int y = 0; y < mask.rows; ++y)
+    for (int x = 0; x < mask.cols; ++x)
+      if (mask.at<uint8_t>(y, x)) addSourcePixel({x, y});
+}
+
+void GridFastMarching::addBoundarySources() {
+  GridFastMarchingData& d = *d_;
+  for (int y = 0; y < d.m->height; ++y)
+    for (int x = 0; x < d.m->width; ++x) {
+      const int i = d.m->index(x, y);
+      if (d.marchable[i] == detail::kOutside) continue;
+      bool boundary = false;
+      for (int k = 0; k < 8 && !boundary; ++k)
+        boundary = d.marchable[i + detail::kDx[k] + detail::kDy[k] * d.m->stride] == detail::kOutside;
+      if (boundary) addSourcePixel({x, y});
+    }
+}
+
+void GridFastMarching::addSourcePoint(const cv::Point2d& p, double radius) {
+  GridFastMarchingData& d = *d_;
+  const GridMetricData& m = *d.m;
+  if (!(radius >= 0.0) || !std::isfinite(radius))
+    throw InvalidArgument("fast marching: a point source's radius must be finite and >= 0");
+  std::ostringstream where;
+  where << "(" << p.x << ", " << p.y << ")";
+  if (!(p.x >= 0.0 && p.y >= 0.0 && p.x <= m.width - 1.0 && p.y <= m.height - 1.0))
+    throw InvalidArgument("fast marching: source point " + where.str() + " is outside the image");
+  // The region: the 4x4 pixels around p (its cell and their neighbours) and
+  // a metric ball spanning `radius` px across its narrowest direction
+  // (at most 4 radius px long): an anisotropic front is an ellipse whose
+  // sharp ends need as many pixels behind them as a round front.
+  double Gp[3];
+  const bool have = m.interpolate(p, Gp);
+  double reach = radius;
+  if (have) {
+    const double tr = Gp[0] + Gp[2], det = Gp[0] * Gp[2] - Gp[1] * Gp[1];
+    reach = radius * std::sqrt(0.5 * tr + std::sqrt(std::max(0.0, 0.25 * tr * tr - det)));
+  }
+  const int x0 = static_cast<int>(std::floor(p.x)), y0 = static_cast<int>(std::floor(p.y));
+  const int span = static_cast<int>(std::ceil(4.0 * radius)) + 2;
+  bool any = false;
+  for (int y = std::max(0, y0 - span); y <= std::min(m.height - 1, y0 + span + 1); ++y)
+    for (int x = std::max(0, x0 - span); x <= std::min(m.width - 1, x0 + span + 1); ++x) {
+      const int i = m.index(x, y);
+      if (d.marchable[i] == detail::kOutside) continue;
+      const double ex = x - p.x, ey = y - p.y;
+      const bool block = x >= x0 - 1 && x <= x0 + 2 && y >= y0 - 1 && y <= y0 + 2;
+      bool inside = block;
+      if (!inside) {
+        if (std::hypot(ex, ey) > 4.0 * radius) continue;
+        inside = have ? std::sqrt(Gp[0] * ex * ex + 2.0 * Gp[1] * ex * ey + Gp[2] * ey * ey) <= reach
+                      : std::hypot(ex, ey) <= radius;
+      }
+      if (!inside) continue;
+      double len = m.segmentLength(p, cv::Point2d(x, y));
+      if (!std::isfinite(len)) {  // the segment leaves the metric's domain
+        const float* g = &m.g[3 * i];
+        len = std::sqrt(g[0] * ex * ex + 2.0 * g[1] * ex * ey + g[2] * ey * ey);
+      }
+      d.sources.emplace_back(i, static_cast<float>(len));
+      any = true;
+    }
+  if (!any) throw InvalidArgument("fast marching: the metric is undefined at the source point " + where.str());
+  d.source_points.push_back(p);
+  d.solved = false;
+}
+
+namespace {
+
+// The smallest D3 = min_l D1 + l (D2 - D1) + |e + l w|_G over l in (0, 1)
+// with e the lattice vector to the first base vertex and w = (second -
+// first); +inf when the minimum is at an end (the edge updates cover it).
+// |e + l w|^2 = A l^2 + 2 B l + C, and A C - B^2 = det(G) (e x w)^2.
+inline double latticeTriangle(const float* g, double det, int ex, int ey, int wx, int wy, double D1,
+                              double D2) {
+  const double g11 = g[0], g12 = g[1], g22 = g[2];
+  const double mwx = g11 * wx + g12 * wy, mwy = g12 * wx + g22 * wy;
+  const double A = wx * mwx + wy * mwy;
+  const double B = ex * mwx + ey * mwy;
+  const double cr = static_cast<double>(ex) * wy - static_cast<double>(ey) * wx;
+  const double K = det * cr * cr;
+  const double delta = D2 - D1;
+  const double denom = A - delta * delta;
+  if (!(denom > 0.0)) return kInfD;
+  const double s = std::sqrt(K / denom);
+  const double l = (-B - delta * s) / A;
+  if (!(l > 0.0 && l < 1.0)) return kInfD;
+  return D1 + l * delta + s;
+}
+
+}  // namespace
+
+FastMarchingSummary GridFastMarching::solve(const FastMarchingOptions& options) {
+  using namespace detail;
+  GridFastMarchingData& d = *d_;
+  const GridMetricData& m = *d.m;
+  if (d.sources.empty()) throw InvalidArgument("fast marching: no source");
+  if (!(options.max_distance > 0.0)) throw InvalidArgument("fast marching: max_distance must be > 0");
+  const auto t0 = std::chrono::steady_clock::now();
+
+  float* D = d.dist.data();
+  uint8_t* S = d.state.data();
+  std::fill(d.dist.begin(), d.dist.end(), kNaNf);
+  std::copy(d.marchable.begin(), d.marchable.end(), d.state.begin());
+  d.heap.clear();
+
+  FastMarchingSummary summary;
+  summary.vertices = d.marchable_count;
+  for (const auto& [i, d0] : d.sources) {
+    if (S[i] == kOutside) continue;
+    if (S[i] == kFar) ++summary.sources;
+    if (S[i] == kFar || d0 < D[i]) {
+      D[i] = d0;
+      S[i] = kTrial;
+      d.heap.push(i, d0);
+    }
+  }
+  if (summary.sources == 0)
+    throw InvalidArgument("fast marching: every source lies where the metric is undefined");
+
+  // The target: the 4x4 pixels around it, checked every 64 acceptances.
+  std::vector<int32_t> target;
+  if (options.target) {
+    const cv::Point2d t = *options.target;
+    if (!(t.x >= 0.0 && t.y >= 0.0 && t.x <= m.width - 1.0 && t.y <= m.height - 1.0))
+      throw InvalidArgument("fast marching: the target is outside the image");
+    const int tx = static_cast<int>(std::floor(t.x)), ty = static_cast<int>(std::floor(t.y));
+    for (int y = std::max(0, ty - 1); y <= std::min(m.height - 1, ty + 2); ++y)
+      for (int x = std::max(0, tx - 1); x <= std::min(m.width - 1, tx + 2); ++x) target.push_back(m.index(x, y));
+  }
+  int countdown = 64;
+
+  const int stride = m.stride;
+  int off[8];
+  for (int k = 0; k < 8; ++k) off[k] = kDx[k] + kDy[k] * stride;
+  // The metric marched in: G, or G / W^2 with a speed.
+  if (!d.inv_w2.empty() && d.scaled_dirty) {
+    d.scaled.resize(m.g.size());
+    for (size_t i = 0; i < d.inv_w2.size(); ++i)
+      for (int c = 0; c < 3; ++c) d.scaled[3 * i + c] = m.g[3 * i + c] * d.inv_w2[i];
+    d.scaled_dirty = false;
+  }
+  const float* G = d.inv_w2.empty() ? m.g.data() : d.scaled.data();
+  const float* Gx = m.g.data();  // unscaled: which triangles split depends on G alone
+  const uint8_t* OB = m.obtuse.data();
+  const uint8_t* HF = m.has_far.data();
+  const float max_distance = static_cast<float>(std::min<double>(options.max_distance, 3.0e38));
+
+  // Lowers x's tentative distance to cand.
+  auto improve = [&](int x, double cand) {
+    const float c = static_cast<float>(cand);
+    if (!(c < INFINITY)) return;  // no finite update (or a pixel of zero speed)
+    if (S[x] == kFar || c < D[x]) {
+      D[x] = c;
+      S[x] = kTrial;
+      d.heap.push(x, c);
+    }
+  };
+  // The split of x's obtuse triangle k, in pixel indices (-1 outside).
+  auto splitIndices = [&](int x, int k, SplitSequence& sq, int* idx) {
+    sq = splitTriangle(&Gx[3 * x], k);
+    const int cx = m.column(x), cy = m.row(x);
+    for (int j = 0; j < sq.n; ++j) {
+      const int px = cx + sq.v[j].dx, py = cy + sq.v[j].dy;
+      idx[j] = (px < 0 || py < 0 || px >= m.width || py >= m.height) ? -1 : m.index(px, py);
+    }
+  };
+  // The edge update of x from accepted v along lattice vector e, with the
+  // mean metric of the two pixels.
+  auto edge = [&](int x, int v, int ex, int ey) {
+    const float* gx = &G[3 * x];
+    const float* gv = &G[3 * v];
+    const float mean[3] = {0.5f * (gx[0] + gv[0]), 0.5f * (gx[1] + gv[1]), 0.5f * (gx[2] + gv[2])};
+    const double len = std::sqrt(dotG(mean, ex, ey, ex, ey));
+    return len < kInfD ? D[v] + len : kInfD;  // NaN where a speed is zero
+  };
+  // The update of x through triangle (x; a, b), a and b accepted, with
+  // lattice vectors ea and eb from x and the mean metric of the three
+  // pixels; +inf when that metric makes the angle at x obtuse.
+  // Triangle k of x, (x; a = x + n_k, b = x + n_k+1), from tabulated forms.
+  auto stencilTriangle = [&](int x, int a, int b, int k) {
+    const float* gx = &G[3 * x];
+    const float* ga = &G[3 * a];
+    const float* gb = &G[3 * b];
+    constexpr float third = 1.0f / 3.0f;
+    const float mean[3] = {(gx[0] + ga[0] + gb[0]) * third, (gx[1] + ga[1] + gb[1]) * third,
+                           (gx[2] + ga[2] + gb[2]) * third};
+    const double A = kTriA[k].of(mean), B = kTriB[k].of(mean), C = kEdge[k].of(mean);
+    if (C + B < 0.0) return kInfD;  // e.G (e + w) < 0: obtuse at x in the mean metric
+    const double K = static_cast<double>(mean[0]) * mean[2] - static_cast<double>(mean[1]) * mean[1];
+    const double D1 = D[a], delta = D[b] - D1;
+    const double denom = A - delta * delta;
+    if (!(denom > 0.0)) return kInfD;
+    const double sq = std::sqrt(K / denom);
+    const double l = (-B - delta * sq) / A;
+    if (!(l > 0.0 && l < 1.0)) return kInfD;
+    return D1 + l * delta + sq;
+  };
+  auto triangle = [&](int x, int a, int b, Offset ea, Offset eb) {
+    const float* gx = &G[3 * x];
+    const float* ga = &G[3 * a];
+    const float* gb = &G[3 * b];
+    constexpr float third = 1.0f / 3.0f;
+    const float mean[3] = {(gx[0] + ga[0] + gb[0]) * third, (gx[1] + ga[1] + gb[1]) * third,
+                           (gx[2] + ga[2] + gb[2]) * third};
+    if (dotG(mean, ea.dx, ea.dy, eb.dx, eb.dy) < 0.0) return kInfD;
+    const double det = static_cast<double>(mean[0]) * mean[2] - static_cast<double>(mean[1]) * mean[1];
+    return latticeTriangle(mean, det, ea.dx, ea.dy, eb.dx - ea.dx, eb.dy - ea.dy, D[a], D[b]);
+  };
+
+  while (!d.heap.empty()) {
+    const float Dv = d.heap.topKey();
+    if (Dv > max_distance) {
+      summary.reason = StopReason::MaxDistance;
+      break;
+    }
+    const int v = d.heap.pop();
+    S[v] = kAccepted;
+    ++summary.accepted;
+    if (options.stop_when && options.stop_when(Dv)) {
+      summary.reason = StopReason::Callback;
+      break;
+    }
+    if (!target.empty() && --countdown == 0) {
+      countdown = 64;
+      bool all = true;
+      for (int t : target) all = all && S[t] >= kAccepted;
+      if (all) {
+        summary.reason = StopReason::TargetReached;
+        break;
+      }
+    }
+    for (int k = 0; k < 8; ++k) {
+      const int x = v + off[k];
+      if (S[x] >= kAccepted) continue;
+      // v is x's neighbour in direction j; x's triangles j-1 and j hold it.
+      const int j = (k + 4) & 7;
+      double best;
+      {
+        const float* gx = &G[3 * x];
+        const float* gv = &G[3 * v];
+        const float mean[3] = {0.5f * (gx[0] + gv[0]), 0.5f * (gx[1] + gv[1]), 0.5f * (gx[2] + gv[2])};
+        const double len = std::sqrt(static_cast<double>(kEdge[j].of(mean)));
+        best = len < kInfD ? Dv + len : kInfD;  // NaN where a speed is zero
+      }
+      const uint8_t ob = OB[x];
+      {  // triangle j: (x; n_j, n_j+1)
+        const int jn = (j + 1) & 7;
+        if (!(ob & (1u << j))) {
+          const int o = x + off[jn];
+          if (S[o] == kAccepted) best = std::min(best, stencilTriangle(x, v, o, j));
+        } else {
+          SplitSequence sq;
+          int idx[(1 << kMaxSplitDepth) + 1];
+          splitIndices(x, j, sq, idx);
+          if (idx[1] >= 0 && S[idx[1]] == kAccepted) best = std::min(best, triangle(x, v, idx[1], sq.v[0], sq.v[1]));
+        }
+      }
+      {  // triangle j-1: (x; n_j-1, n_j)
+        const int jp = (j + 7) & 7;
+        if (!(ob & (1u << jp))) {
+          const int o = x + off[jp];
+          if (S[o] == kAccepted) best = std::min(best, stencilTriangle(x, o, v, jp));
+        } else {
+          SplitSequence sq;
+          int idx[(1 << kMaxSplitDepth) + 1];
+          splitIndices(x, jp, sq, idx);
+          const int q = sq.n - 2;
+          if (idx[q] >= 0 && S[idx[q]] == kAccepted) best = std::min(best, triangle(x, idx[q], v, sq.v[q], sq.v[q + 1]));
+        }
+      }
+      improve(x, best);
+    }
+    if (HF[v]) {
+      // Pixels whose split triangles have v as a vertex beyond their eight
+      // neighbours.
+      auto it = std::lower_bound(m.far.begin(), m.far.end(), std::make_pair(static_cast<int32_t>(v), INT32_MIN));
+      for (; it != m.far.end() && it->first == v; ++it) {
+        const int x = it->second;
+        if (S[x] >= kAccepted) continue;
+        double best = edge(x, v, m.column(v) - m.column(x), m.row(v) - m.row(x));
+        for (int k = 0; k < 8; ++k) {
+          if (!(OB[x] & (1u << k))) continue;
+          SplitSequence sq;
+          int idx[(1 << kMaxSplitDepth) + 1];
+          splitIndices(x, k, sq, idx);
+          for (int q = 1; q + 1 < sq.n; ++q) {
+            if (idx[q] != v) continue;
+            if (idx[q - 1] >= 0 && S[idx[q - 1]] == kAccepted)
+              best = std::min(best, triangle(x, idx[q - 1], v, sq.v[q - 1], sq.v[q]));
+            if (idx[q + 1] >= 0 && S[idx[q + 1]] == kAccepted)
+              best = std::min(best, triangle(x, v, idx[q + 1], sq.v[q], sq.v[q + 1]));
+          }
+        }
+        improve(x, best);
+      }
+    }
+  }
+  // Only accepted pixels carry a final distance.
+  d.heap.forEach([&](int32_t i) {
+    D[i] = kNaNf;
+    S[i] = kFar;
+  });
+  d.heap.clear();
+  summary.unreached = summary.vertices - summary.accepted;
+  summary.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  d.solved = true;
+  return summary;
+}
+
+cv::Mat GridFastMarching::distance() const {
+  const GridMetricData& m = *d_->m;
+  return cv::Mat(m.height, m.width, CV_32F, const_cast<float*>(d_->dist.data()) + m.stride + 1,
+                 static_cast<size_t>(m.stride) * sizeof(float));
+}
+
+double GridFastMarching::distanceAt(const cv::Point2d& p) const {
+  const GridMetricData& m = *d_->m;
+  if (!(p.x >= 0.0 && p.y >= 0.0 && p.x <= m.width - 1.0 && p.y <= m.height - 1.0))
+    return std::numeric_limits<double>::quiet_NaN();
+  const int x0 = std::min(static_cast<int>(p.x), m.width - 1), y0 = std::min(static_cast<int>(p.y), m.height - 1);
+  const double ax = p.x - x0, ay = p.y - y0;
+  const double w[4] = {(1 - ax) * (1 - ay), ax * (1 - ay), (1 - ax) * ay, ax * ay};
+  const int idx[4] = {m.index(x0, y0), m.index(x0 + 1, y0), m.index(x0, y0 + 1), m.index(x0 + 1, y0 + 1)};
+  double out = 0.0;
+  for (int k = 0; k < 4; ++k)
+    if (w[k] != 0.0) out += w[k] * d_->dist[idx[k]];
+  return out;
+}
+
+size_t GridFastMarching::memoryBytes() const noexcept {
+  const GridFastMarchingData& d = *d_;
+  return d.dist.capacity() * sizeof(float) + d.state.capacity() + d.marchable.capacity() +
+         (d.inv_w2.capacity() + d.scaled.capacity()) * sizeof(float) + d.is_vertex_source.capacity() + d.heap.capacityBytes() +
+         d.sources.capacity() * sizeof(d.sources[0]) + d.vertex_sources.capacity() * sizeof(int32_t) +
+         d.region.total();
+}
+
+std::vector<cv::Point2d> GridFastMarching::backtrack(const cv::Point2d& start, const BacktrackOptions& o) const {
+  const GridFastMarchingData& d = *d_;
+  const GridMetricData& m = *d.m;
+  if (!d.solved) throw InvalidArgument("backtrack: solve() first");
+  if (!(o.step > 0.0 && o.step <= 2.0)) throw InvalidArgument("backtrack: step must be in (0, 2] px");
+  const float* D = d.dist.data();
+
+  // The gradient of D at pixel i: central differences, one-sided next to
+  // a pixel without a distance.
+  auto pixelGradient = [&](int i, double& gx, double& gy) {
+    const double c = D[i];
+    if (!std::isfinite(c)) return false;
+    auto diff = [&](int step, double& g) {
+      const double a = D[i - step], b = D[i + step];
+      const bool fa = std::isfinite(a), fb = std::isfinite(b);
+      if (fa && fb) g = 0.5 * (b - a);
+      else if (fb) g = b - c;
+      else if (fa) g = c - a;
+      else return false;
+      return true;
+    };
+    return diff(1, gx) && diff(m.stride, gy);
+  };
+  // The descent direction -G^{-1} grad D at p, unit length in pixels, and
+  // the cell's corner pixels; false where D or G is unknown.
+  auto direction = [&](const cv::Point2d& p, cv::Vec2d& dir, int* corners) {
+    if (!(p.x >= 0.0 && p.y >= 0.0 && p.x <= m.width - 1.0 && p.y <= m.height - 1.0)) return false;
+    const int x0 = std::min(static_cast<int>(p.x), std::max(0, m.width - 2));
+    const int y0 = std::min(static_cast<int>(p.y), std::max(0, m.height - 2));
+    const double ax = p.x - x0, ay = p.y - y0;
+    const double w[4] = {(1 - ax) * (1 - ay), ax * (1 - ay), (1 - ax) * ay, ax * ay};
+    corners[0] = m.index(x0, y0);
+    corners[1] = m.index(x0 + 1, y0);
+    corners[2] = m.index(x0, y0 + 1);
+    corners[3] = m.index(x0 + 1, y0 + 1);
+    // The pixel nearest to p must have a gradient: the path stays where
+    // the front has been.
+    int nearest = 0;
+    for (int k = 1; k < 4; ++k)
+      if (w[k] > w[nearest]) nearest = k;
+    double gx = 0.0, gy = 0.0, wsum = 0.0;
+    for (int k = 0; k < 4; ++k) {
+      double cx, cy;
+      if (!pixelGradient(corners[k], cx, cy)) {
+        if (k == nearest) return false;
+        continue;
+      }
+      gx += w[k] * cx;
+      gy += w[k] * cy;
+      wsum += w[k];
+    }
+    if (!(wsum > 0.0)) return false;
+    double G[3];
+    if (!m.interpolate(p, G)) {
+      // at the edge of the domain: the nearest defined corner's metric
+      int best = -1;
+      for (int k = 0; k < 4; ++k)
+        if (m.defined[corners[k]] && (best < 0 || w[k] > w[best])) best = k;
+      if (best < 0) return false;
+      for (int c = 0; c < 3; ++c) G[c] = m.g[3 * corners[best] + c];
+    }
+    const double det = G[0] * G[2] - G[1] * G[1];
+    if (!(det > 0.0)) return false;
+    const double mx = -(G[2] * gx - G[1] * gy) / det, my = -(-G[1] * gx + G[0] * gy) / det;
+    const double n = std::hypot(mx, my);
+    if (!(n > 0.0) || !std::isfinite(n)) return false;
+    dir = cv::Vec2d(mx / n, my / n);
+    return true;
+  };
+  auto touchesSource = [&](const int* corners) {
+    for (int k = 0; k < 4; ++k)
+      if (d.is_vertex_source[corners[k]] && std::isfinite(D[corners[k]])) return true;
+    return false;
+  };
+  auto nearPointSource = [&](const cv::Point2d& p) {
+    for (const cv::Point2d& s : d.source_points)
+      if (std::hypot(s.x - p.x, s.y - p.y) <= std::max(2.0, 4.0 * o.step)) return true;
+    return false;
+  };
+  auto finish = [&](std::vector<cv::Point2d>& path, const int* corners) {
+    const cv::Point2d p = path.back();
+    if (!corners) {  // at a point source: end exactly on the nearest one
+      double best = kInfD;
+      cv::Point2d end = p;
+      for (const cv::Point2d& s : d.source_points) {
+        const double r = std::hypot(s.x - p.x, s.y - p.y);
+        if (r < best) {
+          best = r;
+          end = s;
+        }
+      }
+      path.push_back(end);
+      return;
+    }
+    int best = -1;
+    for (int k = 0; k < 4; ++k)
+      if (d.is_vertex_source[corners[k]] && std::isfinite(D[corners[k]]) &&
+          (best < 0 || D[corners[k]] < D[corners[best]]))
+        best = k;
+    path.push_back(cv::Point2d(m.column(corners[best]), m.row(corners[best])));
+  };
+
+  std::ostringstream where;
+  where << "(" << start.x << ", " << start.y << ")";
+  std::vector<cv::Point2d> path{start};
+  cv::Vec2d k1;
+  int corners[4];
+  if (!direction(start, k1, corners)) {
+    if (!(start.x >= 0.0 && start.y >= 0.0 && start.x <= m.width - 1.0 && start.y <= m.height - 1.0))
+      throw GeodesicError("backtrack: the start " + where.str() + " is outside the image");
+    if (nearPointSource(start)) {
+      finish(path, nullptr);
+      return path;
+    }
+    if (touchesSource(corners)) {
+      finish(path, corners);
+      return path;
+    }
+    throw GeodesicError("backtrack: the start " + where.str() + " was not reached by the front");
+  }
+  // D at p from the corners that have it (the path runs along the edge of
+  // the reached region when it follows a boundary).
+  auto knownDistance = [&](const cv::Point2d& p) {
+    const int x0 = std::min(static_cast<int>(p.x), std::max(0, m.width - 2));
+    const int y0 = std::min(static_cast<int>(p.y), std::max(0, m.height - 2));
+    const double ax = p.x - x0, ay = p.y - y0;
+    const double w[4] = {(1 - ax) * (1 - ay), ax * (1 - ay), (1 - ax) * ay, ax * ay};
+    const int idx[4] = {m.index(x0, y0), m.index(x0 + 1, y0), m.index(x0, y0 + 1), m.index(x0 + 1, y0 + 1)};
+    double sum = 0.0, wsum = 0.0;
+    for (int k = 0; k < 4; ++k)
+      if (std::isfinite(D[idx[k]])) {
+        sum += w[k] * D[idx[k]];
+        wsum += w[k];
+      }
+    return wsum > 0.0 ? sum / wsum : kInfD;
+  };
+  double best = knownDistance(start);
+  size_t since_progress = 0;
+  cv::Point2d p = start;
+  for (size_t step = 0; step < o.max_steps; ++step) {
+    if (nearPointSource(p)) {
+      finish(path, nullptr);
+      return path;
+    }
+    if (touchesSource(corners)) {
+      finish(path, corners);
+      return path;
+    }
+    // Heun's method; halve the step where it would leave the reached region.
+    double h = o.step;
+    cv::Point2d next;
+    bool ok = false;
+    for (int tries = 0; tries < 6 && !ok; ++tries, h *= 0.5) {
+      const cv::Point2d pe(p.x + h * k1[0], p.y + h * k1[1]);
+      cv::Vec2d k2;
+      int c2[4];
+      if (!direction(pe, k2, c2)) continue;
+      cv::Vec2d k = k1 + k2;
+      const double n = std::hypot(k[0], k[1]);
+      if (n < 1e-12) continue;  // the two slopes cancel: a cusp of D
+      k *= 1.0 / n;
+      next = cv::Point2d(p.x + h * k[0], p.y + h * k[1]);
+      cv::Vec2d kn;
+      int cn[4];
+      if (direction(next, kn, cn)) {
+        ok = true;
+        k1 = kn;
+        std::copy(cn, cn + 4, corners);
+      } else if (nearPointSource(next)) {
+        path.push_back(next);
+        finish(path, nullptr);
+        return path;
+      }
+    }
+    if (!ok)
+      throw GeodesicError("backtrack from " + where.str() + ": the geodesic leaves the reached region near (" +
+                          std::to_string(p.x) + ", " + std::to_string(p.y) + ")");
+    p = next;
+    path.push_back(p);
+    const double Dp = knownDistance(p);
+    if (Dp < best - 1e-12) {
+      best = Dp;
+      since_progress = 0;
+    } else if (++since_progress > 64) {
+      throw GeodesicError("backtrack from " + where.str() + ": the distance stopped decreasing near (" +
+                          std::to_string(p.x) + ", " + std::to_string(p.y) + ")");
+    }
+  }
+  throw GeodesicError("backtrack from " + where.str() + ": no source within " + std::to_string(o.max_steps) +
+                      " steps");
+}
+
+}  // namespace catageo

@@ -1,0 +1,292 @@
+// SPDX-License-Identifier: GPL-3.0-or-later
+//
+// Fast marching on the pixel lattice against exact distances: great-circle
+// angles (sphere metric), floor distances (floor metric), |x - s|_G for
+// constant anisotropic metrics up to anisotropy 10 (obtuse stencil
+// triangles split), speed fields, regions, boundary sources, stopping, and
+// backtracked geodesics against exact great circles.
+#include "accuracy.hpp"
+
+#include <catageo/calibration.hpp>
+#include <catageo/eikonal.hpp>
+#include <catageo/error.hpp>
+
+#include <gtest/gtest.h>
+#include <opencv2/imgproc.hpp>
+
+#include <cmath>
+
+using namespace catageo;
+using accuracy::compareRaster;
+
+namespace {
+
+const std::string kSamples = CATAGEO_SAMPLE_DATA;
+
+const std::vector<cv::Point2d> kSources = {
+    {500.0, 300.0}, {399.5, 150.2}, {620.3, 420.7}, {300.0, 400.0}, {450.0, 520.0}, {250.4, 210.9}};
+
+cv::Mat discMask(int size, double radius) {
+  cv::Mat m(size, size, CV_8U, cv::Scalar(0));
+  cv::circle(m, {size / 2, size / 2}, static_cast<int>(radius), cv::Scalar(255), -1);
+  return m;
+}
+
+cv::Matx22d rotatedMetric(double ratio, double angle_deg) {
+  const double a = angle_deg * CV_PI / 180.0;
+  const cv::Matx22d R(std::cos(a), -std::sin(a), std::sin(a), std::cos(a));
+  return R * cv::Matx22d(ratio * ratio, 0, 0, 1) * R.t();
+}
+
+}  // namespace
+
+TEST(GridEikonal, SphereMetricMatchesGreatCircleAngles) {
+  for (const char* calib : {"hyperbolic_800x600.yaml", "parabolic_800x600.yaml"}) {
+    const UnifiedCamera cam = readCalibration(kSamples + "/calib/" + calib);
+    const cv::Mat domain = cam.domainMask();
+    const GridMetric Gs(MetricField::sphere(cam), cam.imageSize(), domain);
+    EXPECT_EQ(Gs.definedPixels(), static_cast<size_t>(cv::countNonZero(domain)));
+    EXPECT_EQ(Gs.obtuseTriangles(), 0u);  // anisotropy below 1 + sqrt(2)
+    GridFastMarching fm(Gs);
+    for (const cv::Point2d& s : kSources) {
+      fm.clearSources();
+      fm.addSourcePoint(s);
+      const FastMarchingSummary sum = fm.solve();
+      EXPECT_EQ(sum.reason, StopReason::Exhausted);
+      EXPECT_EQ(sum.unreached, 0u) << sum.briefReport();
+      const auto st = compareRaster(
+          fm.distance(), domain, [&](const cv::Point2d& u) { return sphereAngle(cam, s, u); }, {s}, 3.0,
+          [&](const cv::Point2d& u) { return accuracy::greatCircleInside(cam, s, u); }, 7);
+      EXPECT_GT(st.compared, 20000u);
+      EXPECT_EQ(st.unreached, 0u);
+      EXPECT_LE(st.mean_relative, 0.005) << calib << " source " << s;
+      EXPECT_LE(st.max_relative, 0.02) << calib << " source " << s;
+    }
+  }
+}
+
+TEST(GridEikonal, FloorMetricMatchesFloorDistances) {
+  for (const char* calib : {"hyperbolic_800x600.yaml", "parabolic_800x600.yaml"}) {
+    const UnifiedCamera cam = readCalibration(kSamples + "/calib/" + calib);
+    const FloorPlane floor = FloorPlane::of(cam, 5.0);
+    const cv::Mat domain = cam.domainMask();
+    GridFastMarching fm(GridMetric(MetricField::floor(cam, floor), cam.imageSize(), domain));
+    for (const cv::Point2d& s : {cv::Point2d(500, 300), cv::Point2d(399.5, 150.2), cv::Point2d(300, 400),
+                                 cv::Point2d(480.7, 380.2), cv::Point2d(330.1, 250.6)}) {
+      fm.clearSources();
+      fm.addSourcePoint(s);
+      fm.solve();
+      const auto st = compareRaster(
+          fm.distance(), domain, [&](const cv::Point2d& u) { return floorDistance(cam, floor, s, u); }, {s},
+          3.0, [&](const cv::Point2d& u) { return accuracy::floorSegmentInside(cam, floor, s, u); }, 5);
+      EXPECT_GT(st.compared, 5000u) << calib;
+      EXPECT_LE(st.mean_relative, 0.005) << calib << " source " << s;
+      EXPECT_LE(st.max_relative, 0.02) << calib << " source " << s;
+    }
+  }
+}
+
+TEST(GridEikonal, ConstantAnisotropicMetricsUpToTenAreAccurate) {
+  // |x - s|_G is exact for a constant metric on a convex domain. Beyond
+  // anisotropy 1 + sqrt(2) the 45-degree triangles turn obtuse and are split.
+  const cv::Mat mask = discMask(241, 115);
+  const cv::Point2d s(120.3, 119.6);
+  for (double ratio : {1.0, 2.0, 4.0, 10.0}) {
+    for (double angle_deg : {0.0, 30.0, 70.0}) {
+      const cv::Matx22d G = rotatedMetric(ratio, angle_deg);
+      const GridMetric metric(MetricField::constant(G), mask.size(), mask);
+      // Axis-aligned metrics keep every 45-degree angle acute.
+      if (ratio > 2.5 && angle_deg > 0.0) EXPECT_GT(metric.obtuseTriangles(), 0u) << ratio << " " << angle_deg;
+      EXPECT_EQ(metric.unsplitTriangles(), 0u) << ratio << " " << angle_deg;
+      GridFastMarching fm(metric);
+      fm.addSourcePoint(s);
+      const FastMarchingSummary sum = fm.solve();
+      EXPECT_EQ(sum.unreached, 0u);
+      const auto st = compareRaster(
+          fm.distance(), mask,
+          [&](const cv::Point2d& x) {
+            const cv::Vec2d d(x.x - s.x, x.y - s.y);
+            return std::sqrt(d.dot(G * d));
+          },
+          {s}, 10.0);
+      // The mesh solver on CGAL meshes of edge 2 px: 0.5 % mean, 10 % max
+      // at ratio 10 (docs/eikonal.md).
+      EXPECT_LT(st.mean_relative, ratio > 5 ? 0.01 : 0.005) << "ratio " << ratio << " angle " << angle_deg;
+      EXPECT_LT(st.max_relative, ratio > 5 ? 0.05 : 0.02) << "ratio " << ratio << " angle " << angle_deg;
+    }
+  }
+}
+
+TEST(GridEikonal, ACorridorWithNoRoomForSplitsIsStillExact) {
+  // An anisotropy-10 metric in a one-pixel-wide corridor: the splits' far
+  // vertices lie outside the domain, so only edge updates remain, which
+  // are exact along a straight corridor.
+  cv::Mat mask(60, 200, CV_8U, cv::Scalar(0));
+  mask.row(30).setTo(255);
+  const cv::Matx22d G = rotatedMetric(10.0, 30.0);
+  GridFastMarching fm(GridMetric(MetricField::constant(G), mask.size(), mask));
+  fm.addSourcePixel({10, 30});
+  const FastMarchingSummary sum = fm.solve();
+  EXPECT_EQ(sum.accepted, 200u);
+  const cv::Mat D = fm.distance();
+  for (int x = 0; x < 200; ++x) {
+    const cv::Vec2d d(x - 10.0, 0.0);
+    EXPECT_NEAR(D.at<float>(30, x), std::sqrt(d.dot(G * d)), 1e-3 * std::abs(x - 10.0) + 1e-4) << x;
+  }
+}
+
+TEST(GridEikonal, SpeedDividesTheCost) {
+  const cv::Size size(120, 100);
+  GridFastMarching fm(GridMetric(MetricField::euclidean(), size));
+  fm.addSourcePoint({30.2, 50.1});
+  fm.solve();
+  const double at50 = fm.distanceAt({50, 50.1}), at100 = fm.distanceAt({100, 50.1});
+  // W = 0.5 on the right half: crossing x = 60 the cost doubles.
+  cv::Mat W(size, CV_32F, cv::Scalar(1.0f));
+  W(cv::Rect(60, 0, 60, 100)).setTo(0.5f);
+  fm.setSpeed(W);
+  fm.solve();
+  EXPECT_NEAR(fm.distanceAt({50, 50.1}), at50, 1e-4);
+  // Straight along the row: 29.8 px at speed 1, then 40 px at speed 0.5
+  // (the step between pixels 59 and 60 is where the speed changes).
+  EXPECT_NEAR(fm.distanceAt({100, 50.1}), 29.8 + 2.0 * 40.0, 1.0);
+  fm.setSpeed(cv::noArray());
+  fm.solve();
+  EXPECT_EQ(fm.distanceAt({100, 50.1}), at100);
+  // Zero speed: unreachable.
+  W.setTo(0.0f);
+  W(cv::Rect(0, 0, 60, 100)).setTo(1.0f);
+  fm.setSpeed(W);
+  const FastMarchingSummary s = fm.solve();
+  EXPECT_EQ(s.reason, StopReason::Exhausted);
+  EXPECT_EQ(s.accepted, 60u * 100u);
+  EXPECT_TRUE(std::isnan(fm.distanceAt({80, 50})));
+}
+
+TEST(GridEikonal, BoundarySourcesOfARegionGiveTheDistanceTransform) {
+  const double R = 100.0;
+  const cv::Mat mask = discMask(241, R);
+  GridFastMarching fm(GridMetric(MetricField::euclidean(), mask.size()));
+  fm.setRegion(mask);
+  fm.addBoundarySources();
+  const FastMarchingSummary s = fm.solve();
+  EXPECT_EQ(s.vertices, static_cast<size_t>(cv::countNonZero(mask)));
+  EXPECT_EQ(s.unreached, 0u);
+  for (const cv::Point2d p : {cv::Point2d(120, 120), cv::Point2d(150.5, 110.2), cv::Point2d(60, 190)})
+    EXPECT_NEAR(fm.distanceAt(p), R - std::hypot(p.x - 120, p.y - 120), 0.01 * R + 1.0) << p;
+  EXPECT_TRUE(std::isnan(fm.distance().at<float>(5, 5)));  // outside the region
+}
+
+TEST(GridEikonal, MaxDistanceTargetAndCallbackStopTheMarch) {
+  GridFastMarching fm(GridMetric(MetricField::euclidean(), {200, 200}));
+  fm.addSourcePoint({100, 100});
+  FastMarchingOptions o;
+  o.max_distance = 40.0;
+  FastMarchingSummary s = fm.solve(o);
+  EXPECT_EQ(s.reason, StopReason::MaxDistance);
+  size_t finite = 0;
+  const cv::Mat D = fm.distance();
+  for (int y = 0; y < 200; ++y)
+    for (int x = 0; x < 200; ++x) {
+      const float d = D.at<float>(y, x);
+      const double r = std::hypot(x - 100.0, y - 100.0);
+      if (std::isfinite(d)) {
+        ++finite;
+        EXPECT_LE(d, 40.0f);
+        EXPECT_LT(r, 40.5);
+      } else {
+        EXPECT_GT(r, 39.0);
+      }
+    }
+  EXPECT_EQ(finite, s.accepted);
+  EXPECT_NEAR(finite, CV_PI * 40 * 40, 0.05 * CV_PI * 40 * 40);
+
+  fm.clearSources();
+  fm.addSourcePoint({20, 20});
+  FastMarchingOptions t;
+  t.target = cv::Point2d(50.5, 20.5);
+  s = fm.solve(t);
+  EXPECT_EQ(s.reason, StopReason::TargetReached);
+  EXPECT_NEAR(fm.distanceAt(*t.target), std::hypot(30.5, 0.5), 0.2);
+  EXPECT_LT(s.accepted, 200u * 200u / 5);
+
+  FastMarchingOptions c;
+  size_t calls = 0;
+  double last = 0.0;
+  bool increasing = true;
+  c.stop_when = [&](double d) {
+    increasing = increasing && d >= last;
+    last = d;
+    return ++calls == 500;
+  };
+  s = fm.solve(c);
+  EXPECT_EQ(s.reason, StopReason::Callback);
+  EXPECT_EQ(s.accepted, 500u);
+  EXPECT_TRUE(increasing);
+}
+
+TEST(GridEikonal, MemoryStaysSmallPerPixel) {
+  const UnifiedCamera cam = readCalibration(kSamples + "/calib/hyperbolic_800x600.yaml");
+  const GridMetric Gs(MetricField::sphere(cam), cam.imageSize(), cam.domainMask());
+  GridFastMarching fm(Gs);
+  fm.addSourcePoint({500, 300});
+  fm.solve();
+  const double pixels = cam.imageSize().area();
+  EXPECT_LT(Gs.memoryBytes() / pixels, 16.0);
+  EXPECT_LT(fm.memoryBytes() / pixels, 20.0);
+}
+
+TEST(GridEikonal, BadInputIsRejected) {
+  GridFastMarching fm(GridMetric(MetricField::euclidean(), {50, 40}));
+  EXPECT_THROW(fm.solve(), InvalidArgument);
+  EXPECT_THROW(fm.addSourcePoint({-5, 10}), InvalidArgument);
+  EXPECT_THROW(fm.addSourcePixel({50, 10}), InvalidArgument);
+  EXPECT_THROW(fm.addSourcePixel({3, 3}, -1.0), InvalidArgument);
+  EXPECT_THROW(fm.backtrack({10, 10}), InvalidArgument);  // before solve
+  EXPECT_THROW(fm.setSpeed(cv::Mat(10, 10, CV_32F)), InvalidArgument);
+  EXPECT_THROW(fm.setRegion(cv::Mat(40, 50, CV_32F)), InvalidArgument);
+  EXPECT_THROW(GridFastMarching{GridMetric{}}, InvalidArgument);
+  EXPECT_THROW(GridMetric::fromSamples(cv::Mat(10, 10, CV_32FC2)), InvalidArgument);
+  // Samples that are not positive definite are outside.
+  cv::Mat t(10, 10, CV_32FC3, cv::Scalar(1, 0, 1));
+  t.at<cv::Vec3f>(2, 2) = cv::Vec3f(1, 2, 1);
+  t.at<cv::Vec3f>(3, 3) = cv::Vec3f(NAN, 0, 1);
+  EXPECT_EQ(GridMetric::fromSamples(t).definedPixels(), 98u);
+  GridFastMarching only(GridMetric::fromSamples(t));
+  only.addSourcePixel({2, 2});
+  EXPECT_THROW(only.solve(), InvalidArgument);  // every source outside
+}
+
+TEST(GridBacktrack, ParabolicGeodesicsAreCirclesInTheImage) {
+  const UnifiedCamera cam = readCalibration(kSamples + "/calib/parabolic_800x600.yaml");
+  GridFastMarching fm(GridMetric(MetricField::sphere(cam), cam.imageSize(), cam.domainMask()));
+  const std::vector<std::pair<cv::Point2d, cv::Point2d>> pairs = {
+      {{500, 300}, {650, 200}}, {{300.5, 200.5}, {250, 420}}, {{450, 520}, {600, 400}}, {{399.5, 150.2}, {200, 300}}};
+  for (const auto& [source, start] : pairs) {
+    ASSERT_TRUE(accuracy::greatCircleInside(cam, source, start));
+    fm.clearSources();
+    fm.addSourcePoint(source);
+    FastMarchingOptions o;
+    o.target = start;  // stopping at the start is enough to backtrack from it
+    fm.solve(o);
+    const std::vector<cv::Point2d> path = fm.backtrack(start);
+    ASSERT_GT(path.size(), 10u);
+    EXPECT_EQ(path.front(), start);
+    EXPECT_LT(std::hypot(path.back().x - source.x, path.back().y - source.y), 1e-9);
+    double omega = 0.0;
+    EXPECT_LE(accuracy::greatCircleDeviation(cam, source, start, path, &omega), 1.0)
+        << "source " << source << " start " << start;
+    EXPECT_NEAR(metricLength(MetricField::sphere(cam), path), omega, 0.01 * omega);
+  }
+}
+
+TEST(GridBacktrack, FromTheBoundaryDistanceReachesTheNearestBoundary) {
+  cv::Mat mask(200, 200, CV_8U, cv::Scalar(0));
+  mask(cv::Rect(20, 40, 160, 120)).setTo(255);
+  GridFastMarching fm(GridMetric(MetricField::euclidean(), mask.size(), mask));
+  fm.addBoundarySources();
+  fm.solve();
+  const auto path = fm.backtrack({60.3, 70.2});
+  EXPECT_NEAR(path.back().y, 40.0, 1.0);
+  EXPECT_NEAR(path.back().x, 60.3, 2.0);
+}
