@@ -3,6 +3,7 @@
 #include <catageo/error.hpp>
 #include <catageo/io.hpp>
 
+#include "arrays.hpp"
 #include "limits.hpp"
 
 #include <algorithm>
@@ -29,24 +30,7 @@ void require(bool ok, const std::string& what) {
 bool finite(double v) { return std::isfinite(v); }
 
 // N x 3 (or N x 2) CV_64F view of a point array given in any of the usual forms.
-cv::Mat asRows(cv::InputArray in, int dims, const char* name) {
-  cv::Mat m = in.getMat();
-  if (m.empty()) return cv::Mat(0, dims, CV_64F);
-  if (m.channels() == dims) {
-    m = (m.isContinuous() ? m : m.clone()).reshape(1, static_cast<int>(m.total()));
-  } else if (!(m.channels() == 1 && m.cols == dims)) {
-    throw InvalidArgument(std::string(name) + ": expected N x " + std::to_string(dims) +
-                          " or N x 1 with " + std::to_string(dims) + " channels");
-  }
-  if (m.depth() != CV_64F) {
-    if (m.depth() != CV_32F)
-      throw InvalidArgument(std::string(name) + ": depth must be CV_32F or CV_64F");
-    cv::Mat d;
-    m.convertTo(d, CV_64F);
-    m = d;
-  }
-  return m;
-}
+cv::Mat asRows(cv::InputArray in, int dims, const char* name) { return detail::pointRows(in, dims, name); }
 
 }  // namespace
 

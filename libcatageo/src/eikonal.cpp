@@ -3,6 +3,7 @@
 // Kimmel–Sethian fast marching on triangle meshes (docs/algorithm.md section 5).
 #include <catageo/eikonal.hpp>
 
+#include "arrays.hpp"
 #include "vertex_heap.hpp"
 
 #include <algorithm>
@@ -37,47 +38,46 @@ namespace detail {
 
 constexpr double kInf = std::numeric_limits<double>::infinity();
 
-// A triangle update of vertex x3 from its base vertices a (x1) and b (x2).
-struct VirtualTriangle {
-  int a, b;
-};
-
-// The vertex x3 that depends on vertex v, and the metric length of the
-// edge x3-v (+inf when v is only a base vertex of an unfolded triangle).
-struct Dependent {
-  int x3;
-  double edge;
-};
-
 enum : uint8_t { kFar = 0, kTrial = 1, kAccepted = 2, kInvalid = 3 };
 
-// Marks a dependent's triangle update in which the accepted vertex is x1.
-constexpr int kVIsFirst = 1 << 30;
+// The stencil's triangles: the mesh's faces, then its stencil triangles.
+// Each corner (x3 of a triangle) is one update of x3, acute in the metric
+// (kAcute), split by unfolding through vertex r (r >= 0: the updates
+// (x3; x1, r) and (x3; r, x2)), or left to the edge updates (kNoUpdate).
+constexpr int32_t kAcute = -1, kNoUpdate = -2;
 
-struct FastMarchingData {
+// What a solver derives from its mesh and metric alone: immutable, shared
+// by the copies of a FastMarching.
+struct FastMarchingShared {
   TriangleMesh mesh;
   MetricField metric;
-  std::vector<cv::Matx22d> vmetric;
-  std::vector<cv::Vec3d> g;        // the same metric as (g11, g12, g22), for the march
+  std::vector<cv::Vec3d> g;          // (g11, g12, g22) per vertex
   std::vector<uint8_t> valid;
-  std::vector<int> dep_offset;     // CSR: vertex v -> its dependents
-  std::vector<Dependent> dep;
-  std::vector<int> dep_vt_offset;  // CSR: dependent entry -> triangle updates
-  std::vector<int> dep_vt;         // the other base vertex, top bit set when v is x1
+  std::vector<cv::Vec3i> triangles;  // faces, then stencil triangles
+  std::vector<int32_t> corner;       // per triangle corner: kAcute, kNoUpdate or r
+  std::vector<int32_t> incident_offset, incident;   // vertex -> triangles (faces and stencil)
+  std::vector<int32_t> far_offset, far;             // vertex r -> corners split through it
   FastMarchingSetup setup;
 
+  FastMarchingShared(const TriangleMesh& m, const MetricField& G) : mesh(m), metric(G) {}
+};
+
+struct FastMarchingData {
+  std::shared_ptr<const FastMarchingShared> shared;
+  std::vector<cv::Vec3d> scaled;  // G / W^2 per vertex with a speed, else empty
   std::vector<std::pair<int, double>> source_vertices;
   std::vector<cv::Point2d> source_points;
   std::vector<double> dist;
   std::vector<uint8_t> state;
-  std::vector<uint8_t> is_source;         // initialised by any source
   std::vector<uint8_t> is_vertex_source;  // by addSourceVertex or addBoundarySources
   std::vector<int> vertex_sources;
   std::vector<cv::Vec2d> grad;  // per-vertex gradient of the last solution
   VertexHeap<double> heap;
   bool solved = false;
 
-  FastMarchingData(const TriangleMesh& m, const MetricField& g) : mesh(m), metric(g) {}
+  const TriangleMesh& mesh() const { return shared->mesh; }
+  // The metric marched in at vertex v.
+  const cv::Vec3d* metricData() const { return scaled.empty() ? shared->g.data() : scaled.data(); }
 };
 
 namespace {
@@ -152,219 +152,217 @@ int unfold(const TriangleMesh& mesh, const std::vector<uint8_t>& valid, int t, i
 }  // namespace detail
 
 using detail::FastMarchingData;
+using detail::FastMarchingShared;
 using detail::kInf;
 
-FastMarching::FastMarching(const TriangleMesh& mesh, const MetricField& metric)
-    : d_(std::make_unique<FastMarchingData>(mesh, metric)) {
+namespace {
+
+std::shared_ptr<const FastMarchingShared> setUp(const TriangleMesh& mesh, const MetricField& metric) {
   const auto t0 = std::chrono::steady_clock::now();
   if (mesh.empty()) throw InvalidArgument("fast marching: the mesh is empty");
-  FastMarchingData& d = *d_;
+  auto sp = std::make_shared<FastMarchingShared>(mesh, metric);
+  FastMarchingShared& d = *sp;
   const auto& X = d.mesh.vertices();
-  const auto& T = d.mesh.triangles();
+  const auto& faces = d.mesh.triangles();
+  const auto& stencil = d.mesh.stencilTriangles();
   const int nv = static_cast<int>(X.size());
-  d.vmetric.resize(nv);
-  d.g.resize(nv);
+  const int nf = static_cast<int>(faces.size());
+  d.g.assign(nv, cv::Vec3d(0, 0, 0));
   d.valid.assign(nv, 0);
   for (int v = 0; v < nv; ++v) {
     cv::Matx22d G;
-    if (metric.evaluate(X[v], G) && std::isfinite(G(0, 0)) && std::isfinite(G(0, 1)) &&
-        std::isfinite(G(1, 1)) && G(0, 0) > 0 && G(0, 0) * G(1, 1) - G(0, 1) * G(1, 0) > 0) {
-      d.vmetric[v] = G;
+    if (metric.evaluate(X[v], G) && detail::isSpd(G)) {
       d.g[v] = cv::Vec3d(G(0, 0), 0.5 * (G(0, 1) + G(1, 0)), G(1, 1));
       d.valid[v] = 1;
     } else {
       ++d.setup.invalid_vertices;
     }
   }
-
-  // Virtual triangles (x3; a, b): the corners of the faces, obtuse ones
-  // split by unfolding, and the mesh's extra stencil triangles. Flat arrays
-  // grouped by counting sort: a vector per vertex costs more than the march.
-  struct Corner {
-    int x3, a, b;
-  };
-  std::vector<Corner> corners;
-  corners.reserve(3 * (T.size() + d.mesh.stencilTriangles().size()));
-  auto corner = [&](const cv::Vec3i& t, int k, int face) {
-    const int x3 = t[k], x1 = t[(k + 1) % 3], x2 = t[(k + 2) % 3];
-    if (!d.valid[x3] || !d.valid[x1] || !d.valid[x2]) return;
-    const cv::Matx22d M = (d.vmetric[x3] + d.vmetric[x1] + d.vmetric[x2]) * (1.0 / 3.0);
-    const cv::Vec2d e1(X[x1].x - X[x3].x, X[x1].y - X[x3].y);
-    const cv::Vec2d e2(X[x2].x - X[x3].x, X[x2].y - X[x3].y);
-    if (e1.dot(M * e2) >= 0.0) {
-      corners.push_back({x3, x1, x2});
-      return;
-    }
-    if (face < 0) return;  // an obtuse stencil triangle adds nothing
-    ++d.setup.obtuse_angles;
-    const int r = detail::unfold(d.mesh, d.valid, face, x3, x1, x2, M);
-    if (r < 0) {
-      ++d.setup.unsplit;  // the edge updates still apply
-      return;
-    }
-    ++d.setup.unfolded;
-    corners.push_back({x3, x1, r});
-    corners.push_back({x3, r, x2});
-  };
-  for (int f = 0; f < static_cast<int>(T.size()); ++f)
-    for (int k = 0; k < 3; ++k) corner(T[f], k, f);
-  for (const cv::Vec3i& t : d.mesh.stencilTriangles())
-    for (int k = 0; k < 3; ++k) corner(t, k, -1);
-
-  // Group by x3 (counting sort).
-  std::vector<int> offset(nv + 1, 0);
-  for (const Corner& c : corners) ++offset[c.x3 + 1];
-  for (int v = 0; v < nv; ++v) offset[v + 1] += offset[v];
-  std::vector<Corner> grouped(corners.size());
-  {
-    std::vector<int> fill(offset.begin(), offset.end() - 1);
-    for (const Corner& c : corners) grouped[fill[c.x3]++] = c;
+  d.triangles = faces;
+  d.triangles.insert(d.triangles.end(), stencil.begin(), stencil.end());
+  const int nt = static_cast<int>(d.triangles.size());
+  if (stencil.empty()) {  // the mesh's own incidence
+    const int* base = d.mesh.incidentBegin(0);
+    d.incident_offset.resize(nv + 1);
+    for (int v = 0; v < nv; ++v) d.incident_offset[v] = static_cast<int32_t>(d.mesh.incidentBegin(v) - base);
+    d.incident_offset[nv] = static_cast<int32_t>(d.mesh.incidentEnd(nv - 1) - base);
+    d.incident.assign(base, d.mesh.incidentEnd(nv - 1));
+  } else {
+    std::vector<std::pair<int32_t, int32_t>> pairs;
+    pairs.reserve(3 * static_cast<size_t>(nt));
+    for (int t = 0; t < nt; ++t)
+      for (int k = 0; k < 3; ++k) pairs.emplace_back(d.triangles[t][k], t);
+    const std::vector<int> offset = detail::groupBy(pairs, nv, [](const auto& p) { return p.first; });
+    d.incident_offset.assign(offset.begin(), offset.end());
+    d.incident.resize(pairs.size());
+    for (size_t i = 0; i < pairs.size(); ++i) d.incident[i] = pairs[i].second;
   }
-  std::vector<Corner>().swap(corners);
 
-  // A triangle whose angle at x3 is split by two others through a vertex c,
-  // (x3; a, c) and (x3; c, b), adds nothing the finer pair does not: the
-  // pixel grid keeps its eight 45-degree triangles per vertex.
-  std::vector<Corner> kept;
-  kept.reserve(grouped.size());
-  for (int x3 = 0; x3 < nv; ++x3) {
-    const Corner* begin = grouped.data() + offset[x3];
-    const Corner* end = grouped.data() + offset[x3 + 1];
-    for (const Corner* t = begin; t != end; ++t) {
-      bool split = false;
-      for (const Corner* u = begin; u != end && !split; ++u) {
-        if (u->a != t->a || u->b == t->b) continue;
-        for (const Corner* w = begin; w != end; ++w)
-          if (w->a == u->b && w->b == t->b) {
-            split = true;
-            break;
-          }
-      }
-      if (split)
-        ++d.setup.redundant;
-      else
-        kept.push_back(*t);
-    }
-  }
-  std::vector<Corner>().swap(grouped);
-  d.setup.virtual_triangles = kept.size();
-
-  // Dependents: x3 depends on v when v is a mesh neighbour of x3 or a base
-  // vertex of one of x3's virtual triangles. Each (v, x3) entry lists the
-  // virtual triangles of x3 that have v as a base vertex: accepting v can
-  // only improve x3 through those, so the march touches nothing else.
-  using detail::kVIsFirst;
-  struct Link {
-    int v, x3, code;  // code: the other base vertex (| kVIsFirst when v is x1), or -1 for an edge
-    double edge;
-  };
-  std::vector<Link> links;
-  links.reserve(2 * kept.size() + 6 * (T.size() + d.mesh.stencilTriangles().size()));
-  auto addEdges = [&](const cv::Vec3i& t) {
+  // Each corner: acute in the mean metric of its triangle, or split by
+  // unfolding (faces only; an obtuse stencil triangle adds nothing).
+  d.corner.assign(3 * static_cast<size_t>(nt), detail::kNoUpdate);
+  std::vector<std::pair<int32_t, int32_t>> far;  // (r, corner)
+  for (int t = 0; t < nt; ++t) {
+    const cv::Vec3i& tri = d.triangles[t];
     for (int k = 0; k < 3; ++k) {
-      const int x3 = t[k];
-      if (!d.valid[x3]) continue;
-      for (int j = 1; j < 3; ++j) {
-        const int v = t[(k + j) % 3];
-        if (!d.valid[v]) continue;
-        const cv::Matx22d M = (d.vmetric[x3] + d.vmetric[v]) * 0.5;
-        const cv::Vec2d e(X[v].x - X[x3].x, X[v].y - X[x3].y);
-        links.push_back({v, x3, -1, std::sqrt(e.dot(M * e))});
+      const int x3 = tri[k], x1 = tri[(k + 1) % 3], x2 = tri[(k + 2) % 3];
+      if (!d.valid[x3] || !d.valid[x1] || !d.valid[x2]) continue;
+      const cv::Vec3d m = (d.g[x3] + d.g[x1] + d.g[x2]) * (1.0 / 3.0);
+      const cv::Matx22d M(m[0], m[1], m[1], m[2]);
+      const cv::Vec2d e1(X[x1].x - X[x3].x, X[x1].y - X[x3].y);
+      const cv::Vec2d e2(X[x2].x - X[x3].x, X[x2].y - X[x3].y);
+      if (e1.dot(M * e2) >= 0.0) {
+        d.corner[3 * t + k] = detail::kAcute;
+        continue;
+      }
+      if (t >= nf) continue;
+      ++d.setup.obtuse_angles;
+      const int r = detail::unfold(d.mesh, d.valid, t, x3, x1, x2, M);
+      if (r < 0) {
+        ++d.setup.unsplit;  // the edge updates still apply
+        continue;
+      }
+      ++d.setup.unfolded;
+      d.corner[3 * t + k] = r;
+      far.emplace_back(r, 3 * t + k);
+    }
+  }
+  if (!stencil.empty()) {
+    // With stencil triangles (the pixel grid), a corner (x3; a, b) that two
+    // others (x3; a, c) and (x3; c, b) split adds nothing the finer pair
+    // does not: the grid keeps its eight 45-degree triangles per vertex.
+    constexpr int32_t kRedundant = -3;  // dropped after the pass: still splits others in it
+    auto cornerOf = [&](int t, int x3) {
+      const cv::Vec3i& tri = d.triangles[t];
+      return tri[0] == x3 ? 0 : tri[1] == x3 ? 1 : 2;
+    };
+    auto acute = [&](int t, int k) {
+      const int32_t c = d.corner[3 * t + k];
+      return c == detail::kAcute || c == kRedundant;
+    };
+    for (int x3 = 0; x3 < nv; ++x3) {
+      const int32_t* begin = d.incident.data() + d.incident_offset[x3];
+      const int32_t* end = d.incident.data() + d.incident_offset[x3 + 1];
+      for (const int32_t* it = begin; it != end; ++it) {
+        const int k = cornerOf(*it, x3);
+        if (d.corner[3 * *it + k] != detail::kAcute) continue;
+        const int a = d.triangles[*it][(k + 1) % 3], b = d.triangles[*it][(k + 2) % 3];
+        bool split = false;
+        for (const int32_t* u = begin; u != end && !split; ++u) {
+          const int ku = cornerOf(*u, x3);
+          if (!acute(*u, ku) || d.triangles[*u][(ku + 1) % 3] != a) continue;
+          const int c = d.triangles[*u][(ku + 2) % 3];
+          if (c == b) continue;
+          for (const int32_t* w = begin; w != end; ++w) {
+            const int kw = cornerOf(*w, x3);
+            if (acute(*w, kw) && d.triangles[*w][(kw + 1) % 3] == c &&
+                d.triangles[*w][(kw + 2) % 3] == b) {
+              split = true;
+              break;
+            }
+          }
+        }
+        if (split) {
+          d.corner[3 * *it + k] = kRedundant;
+          ++d.setup.redundant;
+        }
       }
     }
-  };
-  for (const cv::Vec3i& t : T) addEdges(t);
-  for (const cv::Vec3i& t : d.mesh.stencilTriangles()) addEdges(t);
-  for (const Corner& c : kept) {
-    links.push_back({c.a, c.x3, c.b | kVIsFirst, kInf});
-    links.push_back({c.b, c.x3, c.a, kInf});
+    for (int32_t& c : d.corner)
+      if (c == kRedundant) c = detail::kNoUpdate;
   }
-  std::vector<Corner>().swap(kept);
-  // Group by v (counting sort), then by x3 within each v.
-  std::fill(offset.begin(), offset.end(), 0);
-  for (const Link& l : links) ++offset[l.v + 1];
-  for (int v = 0; v < nv; ++v) offset[v + 1] += offset[v];
-  std::vector<Link> byv(links.size());
-  {
-    std::vector<int> fill(offset.begin(), offset.end() - 1);
-    for (const Link& l : links) byv[fill[l.v]++] = l;
-  }
-  std::vector<Link>().swap(links);
-  // Per v, one dependent entry per distinct x3, found with a scratch slot
-  // per vertex (sorting the links cost a third of the set-up).
-  d.dep_offset.assign(nv + 1, 0);
-  d.dep.clear();
-  d.dep_vt.clear();
-  d.dep_vt_offset.assign(1, 0);
-  d.dep_vt.reserve(byv.size());
-  std::vector<int> slot(nv, -1), count;
-  for (int v = 0; v < nv; ++v) {
-    const Link* begin = byv.data() + offset[v];
-    const Link* end = byv.data() + offset[v + 1];
-    const int first = static_cast<int>(d.dep.size());
-    count.clear();
-    for (const Link* l = begin; l != end; ++l) {
-      int& k = slot[l->x3];
-      if (k < 0) {
-        k = static_cast<int>(d.dep.size());
-        d.dep.push_back({l->x3, kInf});
-        count.push_back(0);
-      }
-      if (l->code < 0)
-        d.dep[k].edge = std::min(d.dep[k].edge, l->edge);
-      else
-        ++count[k - first];
-    }
-    // Triangle updates laid out contiguously per entry.
-    std::vector<int> fill(count.size());
-    for (size_t i = 0; i < count.size(); ++i) {
-      fill[i] = d.dep_vt_offset.back();
-      d.dep_vt_offset.push_back(fill[i] + count[i]);
-    }
-    d.dep_vt.resize(d.dep_vt_offset.back());
-    for (const Link* l = begin; l != end; ++l) {
-      if (l->code >= 0) d.dep_vt[fill[slot[l->x3] - first]++] = l->code;
-    }
-    for (const Link* l = begin; l != end; ++l) slot[l->x3] = -1;
-    d.dep_offset[v + 1] = static_cast<int>(d.dep.size());
-  }
-
-  d.dist.assign(nv, kInf);
-  d.state.assign(nv, detail::kFar);
-  d.is_source.assign(nv, 0);
-  d.is_vertex_source.assign(nv, 0);
+  size_t updates = 0;
+  for (int32_t c : d.corner) updates += c == detail::kAcute ? 1 : c >= 0 ? 2 : 0;
+  d.setup.virtual_triangles = updates;
+  const std::vector<int> offset = detail::groupBy(far, nv, [](const auto& p) { return p.first; });
+  d.far_offset.assign(offset.begin(), offset.end());
+  d.far.resize(far.size());
+  for (size_t i = 0; i < far.size(); ++i) d.far[i] = far[i].second;
   d.setup.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  return sp;
+}
+
+}  // namespace
+
+FastMarching::FastMarching(const TriangleMesh& mesh, const MetricField& metric)
+    : d_(std::make_unique<FastMarchingData>()) {
+  d_->shared = setUp(mesh, metric);
+  const size_t nv = mesh.vertexCount();
+  d_->dist.assign(nv, kInf);
+  d_->state.assign(nv, detail::kFar);
+  d_->is_vertex_source.assign(nv, 0);
+  d_->heap.reset(nv);
+}
+
+FastMarching::FastMarching(const FastMarching& other) : d_(std::make_unique<FastMarchingData>()) {
+  d_->shared = other.d_->shared;
+  d_->scaled = other.d_->scaled;
+  d_->source_vertices = other.d_->source_vertices;
+  d_->source_points = other.d_->source_points;
+  d_->vertex_sources = other.d_->vertex_sources;
+  d_->is_vertex_source = other.d_->is_vertex_source;
+  const size_t nv = mesh().vertexCount();
+  d_->dist.assign(nv, kInf);
+  d_->state.assign(nv, detail::kFar);
+  d_->heap.reset(nv);
+}
+
+FastMarching& FastMarching::operator=(const FastMarching& other) {
+  if (this != &other) *this = FastMarching(other);
+  return *this;
 }
 
 FastMarching::~FastMarching() = default;
 FastMarching::FastMarching(FastMarching&&) noexcept = default;
 FastMarching& FastMarching::operator=(FastMarching&&) noexcept = default;
 
-const TriangleMesh& FastMarching::mesh() const { return d_->mesh; }
-const FastMarchingSetup& FastMarching::setup() const { return d_->setup; }
+const TriangleMesh& FastMarching::mesh() const { return d_->mesh(); }
+const FastMarchingSetup& FastMarching::setup() const { return d_->shared->setup; }
+
+void FastMarching::setVertexSpeed(const std::vector<double>& speed) {
+  FastMarchingData& d = *d_;
+  if (speed.empty()) {
+    d.scaled.clear();
+    d.solved = false;
+    return;
+  }
+  if (speed.size() != mesh().vertexCount())
+    throw InvalidArgument("fast marching: the speed needs one value per vertex");
+  const auto& g = d.shared->g;
+  d.scaled.resize(g.size());
+  for (size_t v = 0; v < g.size(); ++v) {
+    const double w = speed[v];
+    // W <= 0 or NaN: an infinite cost, the vertex is never reached
+    d.scaled[v] = w > 0.0 ? g[v] * (1.0 / (w * w)) : cv::Vec3d::all(kInf);
+  }
+  d.solved = false;
+}
 
 void FastMarching::clearSources() {
   d_->source_vertices.clear();
   d_->source_points.clear();
+  for (int v : d_->vertex_sources) d_->is_vertex_source[v] = 0;
   d_->vertex_sources.clear();
   d_->solved = false;
 }
 
 void FastMarching::addSourceVertex(int v, double d0) {
-  if (v < 0 || v >= static_cast<int>(d_->mesh.vertexCount()))
+  if (v < 0 || v >= static_cast<int>(mesh().vertexCount()))
     throw InvalidArgument("fast marching: source vertex index out of range");
   if (!(d0 >= 0.0) || !std::isfinite(d0))
     throw InvalidArgument("fast marching: a source's initial distance must be finite and >= 0");
   d_->source_vertices.emplace_back(v, d0);
-  d_->vertex_sources.push_back(v);
+  if (!d_->is_vertex_source[v]) d_->vertex_sources.push_back(v);
+  d_->is_vertex_source[v] = 1;
   d_->solved = false;
 }
 
 void FastMarching::addSourcePoint(const cv::Point2d& p, double radius) {
   FastMarchingData& d = *d_;
+  const FastMarchingShared& sh = *d.shared;
   if (!(radius >= 0.0) || !std::isfinite(radius))
     throw InvalidArgument("fast marching: a point source's radius must be finite and >= 0");
-  const MeshLocation loc = d.mesh.locate(p);
+  const MeshLocation loc = sh.mesh.locate(p);
   if (!loc.inside()) {
     std::ostringstream os;
     os << "fast marching: source point (" << p.x << ", " << p.y << ") is outside the mesh";
@@ -376,13 +374,13 @@ void FastMarching::addSourcePoint(const cv::Point2d& p, double radius) {
   // lopsided, and the first-order error it makes near the source carries
   // far. Over a few pixels the straight segment is the geodesic to second
   // order.
-  const auto& T = d.mesh.triangles();
-  const auto& X = d.mesh.vertices();
+  const auto& T = sh.mesh.triangles();
+  const auto& X = sh.mesh.vertices();
   // The region is a metric ball that spans `radius` px across its narrowest
   // direction: an anisotropic metric's front is an ellipse whose sharp ends
   // need as many pixels behind them as a round front.
   cv::Matx22d Gp;
-  const bool have = d.metric.evaluate(p, Gp);
+  const bool have = sh.metric.evaluate(p, Gp);
   double reach = radius;  // in the metric's units
   if (have) {
     const double tr = Gp(0, 0) + Gp(1, 1), det = Gp(0, 0) * Gp(1, 1) - Gp(0, 1) * Gp(1, 0);
@@ -406,7 +404,7 @@ void FastMarching::addSourcePoint(const cv::Point2d& p, double radius) {
   for (size_t i = 0; i < frontier.size(); ++i) {
     const int v = frontier[i];
     const bool ring = i < 3;
-    for (const int* it = d.mesh.incidentBegin(v); it != d.mesh.incidentEnd(v); ++it)
+    for (const int* it = sh.mesh.incidentBegin(v); it != sh.mesh.incidentEnd(v); ++it)
       for (int j = 0; j < 3; ++j) {
         const int w = T[*it][j];
         if (ring || within(w)) visit(w);
@@ -415,11 +413,17 @@ void FastMarching::addSourcePoint(const cv::Point2d& p, double radius) {
   bool any = false;
   for (const int v : seeds) {
     seen[v] = detail::kFar;
-    if (!d.valid[v]) continue;
-    double len = metricLength(d.metric, std::vector<cv::Point2d>{p, X[v]});
+    if (!sh.valid[v]) continue;
+    double len = metricLength(sh.metric, std::vector<cv::Point2d>{p, X[v]});
     if (!std::isfinite(len)) {  // the segment leaves the metric's domain
       const cv::Vec2d e(X[v].x - p.x, X[v].y - p.y);
-      len = std::sqrt(e.dot(d.vmetric[v] * e));
+      const cv::Vec3d& g = sh.g[v];
+      len = std::sqrt(g[0] * e[0] * e[0] + 2.0 * g[1] * e[0] * e[1] + g[2] * e[1] * e[1]);
+    }
+    if (!d.scaled.empty()) {  // the speed at the source's vertices scales its local lengths
+      const double s = d.scaled[v][0] / sh.g[v][0];
+      len *= std::sqrt(s);
+      if (!std::isfinite(len)) continue;
     }
     d.source_vertices.emplace_back(v, len);
     any = true;
@@ -430,11 +434,8 @@ void FastMarching::addSourcePoint(const cv::Point2d& p, double radius) {
 }
 
 void FastMarching::addSourcePolyline(cv::InputArray polyline) {
-  cv::Mat pts = polyline.getMat();
+  const cv::Mat pts = detail::pointRows(polyline, 2, "fast marching: a polyline");
   if (pts.empty()) throw InvalidArgument("fast marching: empty source polyline");
-  if (pts.channels() == 2) pts = (pts.isContinuous() ? pts : pts.clone()).reshape(1, static_cast<int>(pts.total()));
-  if (pts.cols != 2) throw InvalidArgument("fast marching: a polyline is N x 2 points");
-  pts.convertTo(pts, CV_64F);
   for (int i = 0; i < pts.rows; ++i) {
     const cv::Point2d a(pts.at<double>(i, 0), pts.at<double>(i, 1));
     if (i + 1 == pts.rows) {
@@ -448,58 +449,76 @@ void FastMarching::addSourcePolyline(cv::InputArray polyline) {
 }
 
 void FastMarching::addBoundarySources() {
-  const std::vector<int> b = d_->mesh.boundaryVertices();
-  for (int v : b) {
-    d_->source_vertices.emplace_back(v, 0.0);
-    d_->vertex_sources.push_back(v);
-  }
-  d_->solved = false;
+  for (int v : mesh().boundaryVertices()) addSourceVertex(v, 0.0);
 }
 
 FastMarchingSummary FastMarching::solve(const FastMarchingOptions& options) {
   FastMarchingData& d = *d_;
+  const FastMarchingShared& sh = *d.shared;
   if (d.source_vertices.empty()) throw InvalidArgument("fast marching: no source");
   if (!(options.max_distance > 0.0)) throw InvalidArgument("fast marching: max_distance must be > 0");
   const auto t0 = std::chrono::steady_clock::now();
-  const int nv = static_cast<int>(d.mesh.vertexCount());
+  const int nv = static_cast<int>(sh.mesh.vertexCount());
   std::fill(d.dist.begin(), d.dist.end(), kInf);
-  for (int v = 0; v < nv; ++v) d.state[v] = d.valid[v] ? detail::kFar : detail::kInvalid;
-  std::fill(d.is_source.begin(), d.is_source.end(), 0);
-  std::fill(d.is_vertex_source.begin(), d.is_vertex_source.end(), 0);
-  for (int v : d.vertex_sources) d.is_vertex_source[v] = 1;
-  d.heap.reset(nv);
+  for (int v = 0; v < nv; ++v) d.state[v] = sh.valid[v] ? detail::kFar : detail::kInvalid;
+  d.heap.clear();
 
   FastMarchingSummary summary;
   summary.vertices = nv;
   for (const auto& [v, d0] : d.source_vertices) {
     if (d.state[v] == detail::kInvalid) continue;
-    if (!d.is_source[v]) ++summary.sources;
-    d.is_source[v] = 1;
+    if (d.dist[v] == kInf) ++summary.sources;
     if (d0 < d.dist[v]) {
       d.dist[v] = d0;
       d.state[v] = detail::kTrial;
-      d.heap.push(v, d.dist[v]);
+      d.heap.push(v, d0);
     }
   }
   if (summary.sources == 0) throw InvalidArgument("fast marching: every source lies where the metric is undefined");
 
   cv::Vec3i target(-1, -1, -1);
   if (options.target) {
-    const MeshLocation loc = d.mesh.locate(*options.target);
+    const MeshLocation loc = sh.mesh.locate(*options.target);
     if (!loc.inside()) throw InvalidArgument("fast marching: the target is outside the mesh");
-    target = d.mesh.triangles()[loc.triangle];
+    target = sh.mesh.triangles()[loc.triangle];
   }
 
-  std::vector<double>& D = d.dist;
-  std::vector<uint8_t>& S = d.state;
-  const cv::Point2d* XP = d.mesh.vertices().data();
-  const cv::Vec3d* GP = d.g.data();
+  double* D = d.dist.data();
+  uint8_t* S = d.state.data();
+  const cv::Point2d* XP = sh.mesh.vertices().data();
+  const cv::Vec3d* GP = d.metricData();
+  const cv::Vec3i* TR = sh.triangles.data();
+  const int32_t* CORNER = sh.corner.data();
+  auto improve = [&](int x3, double best) {
+    if (best < D[x3]) {  // NaN (zero speed) never wins
+      D[x3] = best;
+      S[x3] = detail::kTrial;
+      d.heap.push(x3, best);
+    }
+  };
+  // The update of x3 through its corner c (in triangle (x3; x1, x2)) once
+  // v, one of x1, x2 or the corner's unfolding vertex, is accepted.
+  auto cornerUpdate = [&](int c, int x3, int x1, int x2, int v, double best) {
+    const int32_t r = CORNER[c];
+    if (r == detail::kAcute) {
+      const int other = v == x1 ? x2 : x1;
+      if (S[other] == detail::kAccepted)
+        best = std::min(best, detail::triangleUpdate(XP, GP, x3, x1, x2, D[x1], D[x2]));
+    } else if (r >= 0) {
+      // (x3; x1, r) and (x3; r, x2): those that hold v
+      if (v != x2 && S[x1] == detail::kAccepted && S[r] == detail::kAccepted)
+        best = std::min(best, detail::triangleUpdate(XP, GP, x3, x1, r, D[x1], D[r]));
+      if (v != x1 && S[r] == detail::kAccepted && S[x2] == detail::kAccepted)
+        best = std::min(best, detail::triangleUpdate(XP, GP, x3, r, x2, D[r], D[x2]));
+    }
+    return best;
+  };
   while (!d.heap.empty()) {
-    const int v = d.heap.pop();
-    if (D[v] > options.max_distance) {
+    if (d.heap.topKey() > options.max_distance) {
       summary.reason = StopReason::MaxDistance;
       break;
     }
+    const int v = d.heap.pop();
     S[v] = detail::kAccepted;
     ++summary.accepted;
     if (options.stop_when && options.stop_when(D[v])) {
@@ -512,37 +531,45 @@ FastMarchingSummary FastMarching::solve(const FastMarchingOptions& options) {
       break;
     }
     const double Dv = D[v];
-    for (int i = d.dep_offset[v]; i < d.dep_offset[v + 1]; ++i) {
-      const int x3 = d.dep[i].x3;
+    // The other two vertices of each triangle around v: their edge to v and
+    // their corner in it.
+    for (int32_t i = sh.incident_offset[v]; i < sh.incident_offset[v + 1]; ++i) {
+      const int t = sh.incident[i];
+      const cv::Vec3i& tri = TR[t];
+      const int kv = tri[0] == v ? 0 : tri[1] == v ? 1 : 2;
+      for (int j = 1; j < 3; ++j) {
+        const int k = (kv + j) % 3;
+        const int x3 = tri[k];
+        if (S[x3] >= detail::kAccepted) continue;
+        const cv::Vec3d m = (GP[x3] + GP[v]) * 0.5;
+        const double ex = XP[v].x - XP[x3].x, ey = XP[v].y - XP[x3].y;
+        double best = Dv + std::sqrt(m[0] * ex * ex + 2.0 * m[1] * ex * ey + m[2] * ey * ey);
+        best = cornerUpdate(3 * t + k, x3, tri[(k + 1) % 3], tri[(k + 2) % 3], v, std::isnan(best) ? kInf : best);
+        improve(x3, best);
+      }
+    }
+    // Corners split through v, whose vertex x3 is no neighbour of v.
+    for (int32_t i = sh.far_offset[v]; i < sh.far_offset[v + 1]; ++i) {
+      const int c = sh.far[i], t = c / 3, k = c % 3;
+      const cv::Vec3i& tri = TR[t];
+      const int x3 = tri[k];
       if (S[x3] >= detail::kAccepted) continue;
-      double best = std::min(D[x3], Dv + d.dep[i].edge);
-      // Only the triangles with v as a base vertex can improve x3 now.
-      for (int j = d.dep_vt_offset[i]; j < d.dep_vt_offset[i + 1]; ++j) {
-        const int code = d.dep_vt[j];
-        const int other = code & (detail::kVIsFirst - 1);
-        if (S[other] != detail::kAccepted) continue;
-        const double u = (code & detail::kVIsFirst)
-                             ? detail::triangleUpdate(XP, GP, x3, v, other, Dv, D[other])
-                             : detail::triangleUpdate(XP, GP, x3, other, v, D[other], Dv);
-        best = std::min(best, u);
-      }
-      if (best < D[x3]) {
-        D[x3] = best;
-        S[x3] = detail::kTrial;
-        d.heap.push(x3, best);
-      }
+      improve(x3, cornerUpdate(c, x3, tri[(k + 1) % 3], tri[(k + 2) % 3], v, kInf));
     }
   }
   // Only accepted vertices carry a final distance.
-  for (int v = 0; v < nv; ++v)
-    if (S[v] != detail::kAccepted) D[v] = kInf;
+  d.heap.forEach([&](int32_t v) {
+    D[v] = kInf;
+    S[v] = detail::kFar;
+  });
+  d.heap.clear();
   summary.unreached = nv - summary.accepted;
   summary.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
 
   // The per-vertex gradient, for backtracking: area-weighted mean of the
   // gradients of the incident triangles whose three distances are known.
-  const auto& X = d.mesh.vertices();
-  const auto& T = d.mesh.triangles();
+  const auto& X = sh.mesh.vertices();
+  const auto& T = sh.mesh.triangles();
   d.grad.assign(nv, cv::Vec2d(0, 0));
   std::vector<double> weight(nv, 0.0);
   for (int t = 0; t < static_cast<int>(T.size()); ++t) {
@@ -552,7 +579,7 @@ FastMarchingSummary FastMarching::solve(const FastMarchingOptions& options) {
     const cv::Matx22d E(X[tri[1]].x - X[tri[0]].x, X[tri[1]].y - X[tri[0]].y,  //
                         X[tri[2]].x - X[tri[0]].x, X[tri[2]].y - X[tri[0]].y);
     const cv::Vec2d g = E.inv() * cv::Vec2d(f1 - f0, f2 - f0);
-    const double a = d.mesh.area(t);
+    const double a = sh.mesh.area(t);
     for (int k = 0; k < 3; ++k) {
       d.grad[tri[k]] += g * a;
       weight[tri[k]] += a;
@@ -567,23 +594,24 @@ FastMarchingSummary FastMarching::solve(const FastMarchingOptions& options) {
 const std::vector<double>& FastMarching::distances() const { return d_->dist; }
 
 double FastMarching::distanceAt(const cv::Point2d& p) const {
-  return d_->mesh.interpolate(d_->dist, p);
+  return d_->mesh().interpolate(d_->dist, p);
 }
 
-cv::Mat FastMarching::raster(cv::Size size) const { return d_->mesh.rasterize(d_->dist, size); }
+cv::Mat FastMarching::raster(cv::Size size) const { return d_->mesh().rasterize(d_->dist, size); }
 
 std::vector<cv::Point2d> FastMarching::backtrack(const cv::Point2d& start,
                                                  const BacktrackOptions& o) const {
   const FastMarchingData& d = *d_;
   if (!d.solved) throw InvalidArgument("backtrack: solve() first");
   if (!(o.step > 0.0 && o.step <= 2.0)) throw InvalidArgument("backtrack: step must be in (0, 2] px");
-  const auto& T = d.mesh.triangles();
-  const auto& X = d.mesh.vertices();
+  const auto& T = d.mesh().triangles();
+  const auto& X = d.mesh().vertices();
+  const cv::Vec3d* G = d.shared->g.data();  // the direction is the same in G / W^2
 
   // The descent direction -G^{-1} grad D at p, unit length in pixels, with
   // the triangle it was read from; false outside or where D is unknown.
   auto direction = [&](const cv::Point2d& p, cv::Vec2d& dir, int& tri) {
-    const MeshLocation loc = d.mesh.locate(p);
+    const MeshLocation loc = d.mesh().locate(p);
     if (!loc.inside()) return false;
     tri = loc.triangle;
     cv::Vec2d g(0, 0);
@@ -592,7 +620,7 @@ std::vector<cv::Point2d> FastMarching::backtrack(const cv::Point2d& start,
       const int v = T[tri][k];
       if (!std::isfinite(d.dist[v])) return false;
       g += d.grad[v] * loc.weights[k];
-      M += d.vmetric[v] * loc.weights[k];
+      M += cv::Matx22d(G[v][0], G[v][1], G[v][1], G[v][2]) * loc.weights[k];
     }
     const cv::Vec2d m = -(M.inv() * g);
     const double n = std::hypot(m[0], m[1]);
@@ -639,7 +667,7 @@ std::vector<cv::Point2d> FastMarching::backtrack(const cv::Point2d& start,
   cv::Vec2d k1;
   int tri = -1;
   if (!direction(start, k1, tri)) {
-    const MeshLocation loc = d.mesh.locate(start);
+    const MeshLocation loc = d.mesh().locate(start);
     if (!loc.inside()) throw GeodesicError("backtrack: the start " + where.str() + " is outside the mesh");
     if (nearPointSource(start)) {  // on a source already
       finish(path, -1);
@@ -651,7 +679,7 @@ std::vector<cv::Point2d> FastMarching::backtrack(const cv::Point2d& start,
     }
     throw GeodesicError("backtrack: the start " + where.str() + " was not reached by the front");
   }
-  double best = d.mesh.interpolate(d.dist, start);
+  double best = d.mesh().interpolate(d.dist, start);
   size_t since_progress = 0;
   cv::Point2d p = start;
   for (size_t step = 0; step < o.max_steps; ++step) {
@@ -684,7 +712,7 @@ std::vector<cv::Point2d> FastMarching::backtrack(const cv::Point2d& start,
         k1 = kn;
         tri = tn;
       } else {
-        const MeshLocation loc = d.mesh.locate(next);
+        const MeshLocation loc = d.mesh().locate(next);
         if (loc.inside() && (touchesSource(loc.triangle) || nearPointSource(next))) {
           path.push_back(next);
           finish(path, nearPointSource(next) ? -1 : loc.triangle);
@@ -698,7 +726,7 @@ std::vector<cv::Point2d> FastMarching::backtrack(const cv::Point2d& start,
                           std::to_string(p.x) + ", " + std::to_string(p.y) + ")");
     p = next;
     path.push_back(p);
-    const double D = d.mesh.interpolate(d.dist, p);
+    const double D = d.mesh().interpolate(d.dist, p);
     if (D < best - 1e-12) {
       best = D;
       since_progress = 0;

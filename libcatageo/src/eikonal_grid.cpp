@@ -6,6 +6,7 @@
 // index offsets with no bounds check.
 #include <catageo/eikonal.hpp>
 
+#include "arrays.hpp"
 #include "vertex_heap.hpp"
 
 #include <algorithm>
@@ -101,11 +102,6 @@ SplitSequence splitTriangle(const float* g, int k) {
   s.v[s.n++] = {kDx[k], kDy[k]};
   splitInto(g, {kDx[k], kDy[k]}, {kDx[(k + 1) & 7], kDy[(k + 1) & 7]}, kMaxSplitDepth, s);
   return s;
-}
-
-bool spd(double g11, double g12, double g22) {
-  return std::isfinite(g11) && std::isfinite(g12) && std::isfinite(g22) && g11 > 0.0 &&
-         g11 * g22 - g12 * g12 > 0.0;
 }
 
 }  // namespace
@@ -250,7 +246,7 @@ using detail::GridFastMarchingData;
 using detail::GridMetricData;
 using detail::kInfD;
 using detail::kNaNf;
-using detail::spd;
+using detail::isSpd;
 
 // --- GridMetric ------------------------------------------------------------
 
@@ -279,7 +275,7 @@ GridMetric::GridMetric(const MetricField& metric, cv::Size size, cv::InputArray 
       cv::Matx22d G;
       if (!metric.evaluate(cv::Point2d(x, y), G)) continue;
       const double g12 = 0.5 * (G(0, 1) + G(1, 0));
-      if (!spd(G(0, 0), g12, G(1, 1))) continue;
+      if (!isSpd(G(0, 0), g12, G(1, 1))) continue;
       const int i = d->index(x, y);
       d->g[3 * i] = static_cast<float>(G(0, 0));
       d->g[3 * i + 1] = static_cast<float>(g12);
@@ -307,13 +303,13 @@ GridMetric GridMetric::fromSamples(cv::InputArray tensorsIn, cv::InputArray doma
       if (dom && !dom[x]) continue;
       const double g11 = tf ? tf[3 * x] : td[3 * x], g12 = tf ? tf[3 * x + 1] : td[3 * x + 1],
                    g22 = tf ? tf[3 * x + 2] : td[3 * x + 2];
-      if (!spd(g11, g12, g22)) continue;
+      if (!isSpd(g11, g12, g22)) continue;
       const int i = d->index(x, y);
       d->g[3 * i] = static_cast<float>(g11);
       d->g[3 * i + 1] = static_cast<float>(g12);
       d->g[3 * i + 2] = static_cast<float>(g22);
       // float rounding may break positive definiteness of a near-singular G
-      d->defined[i] = spd(d->g[3 * i], d->g[3 * i + 1], d->g[3 * i + 2]) ? 1 : 0;
+      d->defined[i] = isSpd(d->g[3 * i], d->g[3 * i + 1], d->g[3 * i + 2]) ? 1 : 0;
     }
   }
   d->deriveStencils();

@@ -273,6 +273,23 @@ TriangleMesh meshFromMask(cv::InputArray maskIn, const CdtOptions& o) {
     insertBoundaries(cdt, b);
   }
   checkEstimatedSize(b.area, o);  // before refinement allocates
+  if (o.lattice_seeds && o.max_edge > 0.0) {
+    // Seeds on a triangular lattice of spacing max_edge, at least half an
+    // edge inside the region: refinement then only has the boundary's
+    // neighbourhood left to fix, which is most of its cost otherwise.
+    cv::Mat inside;
+    cv::distanceTransform(binary, inside, cv::DIST_L2, cv::DIST_MASK_PRECISE);
+    const double e = o.max_edge, h = e * std::sqrt(3.0) / 2.0;
+    std::vector<Point> seeds;
+    int row = 0;
+    for (double y = 0.5 * h; y < mask.rows; y += h, ++row)
+      for (double x = (row % 2) * 0.5 * e; x < mask.cols; x += e) {
+        const int xi = static_cast<int>(std::lround(x)), yi = static_cast<int>(std::lround(y));
+        if (xi >= mask.cols || yi >= mask.rows || inside.at<float>(yi, xi) < 0.5 * e) continue;
+        seeds.emplace_back(x, y);
+      }
+    cdt.insert(seeds.begin(), seeds.end());
+  }
   return refineAndExtract(cdt, o);
 }
 

@@ -2,6 +2,8 @@
 #include <catageo/error.hpp>
 #include <catageo/metric.hpp>
 
+#include "arrays.hpp"
+
 #include <opencv2/imgproc.hpp>
 
 #include <cmath>
@@ -25,10 +27,7 @@ namespace {
 constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
 using detail::MetricImpl;
 
-bool isSpd(const cv::Matx22d& G) {
-  return std::isfinite(G(0, 0)) && std::isfinite(G(0, 1)) && std::isfinite(G(1, 1)) &&
-         G(0, 0) > 0.0 && G(0, 0) * G(1, 1) - G(0, 1) * G(0, 1) > 0.0;
-}
+using detail::isSpd;
 
 class EuclideanMetric final : public MetricImpl {
  public:
@@ -387,11 +386,8 @@ cv::Mat colourMetricFromTensor(cv::InputArray tensor, double epsilon, double sca
 }
 
 double metricLength(const MetricField& metric, cv::InputArray polyline) {
-  cv::Mat pts = polyline.getMat();
+  const cv::Mat pts = detail::pointRows(polyline, 2, "metricLength");
   if (pts.empty()) return 0.0;
-  if (pts.channels() == 2) pts = (pts.isContinuous() ? pts : pts.clone()).reshape(1, static_cast<int>(pts.total()));
-  if (pts.cols != 2) throw InvalidArgument("metricLength: expected N x 2 points");
-  pts.convertTo(pts, CV_64F);
   static const double nodes[3] = {0.5 - 0.5 * std::sqrt(0.6), 0.5, 0.5 + 0.5 * std::sqrt(0.6)};
   static const double weights[3] = {5.0 / 18.0, 8.0 / 18.0, 5.0 / 18.0};
   double total = 0.0;

@@ -105,17 +105,26 @@ struct GridFastMarchingData;
 /// Kimmel–Sethian fast marching on a fixed mesh and metric. Construction
 /// samples the metric at the vertices and splits the angles that are obtuse
 /// in the metric by unfolding neighbouring triangles into virtual acute
-/// triangles; solves then only march. One object per thread; different
-/// objects may run concurrently.
+/// triangles; solves then only march. One object per thread; a copy shares
+/// the set-up (read-only) and has its own sources and solution, so copies
+/// of one solver run concurrently.
 class CATAGEO_EXPORT FastMarching {
  public:
   FastMarching(const TriangleMesh& mesh, const MetricField& metric);
   ~FastMarching();
+  /// Shares the set-up and the speed; copies the sources, not the solution.
+  FastMarching(const FastMarching& other);
+  FastMarching& operator=(const FastMarching& other);
   FastMarching(FastMarching&&) noexcept;
   FastMarching& operator=(FastMarching&&) noexcept;
 
   const TriangleMesh& mesh() const;
   const FastMarchingSetup& setup() const;
+
+  /// A speed W per vertex (> 0 where used): the next solves march in
+  /// G / W^2, the cost of a step divided by the speed (Fast Marching
+  /// Square). Unfolding keeps the set-up's, made in G. Empty = 1.
+  void setVertexSpeed(const std::vector<double>& speed);
 
   /// Removes all sources and the last solution.
   void clearSources();

@@ -113,6 +113,9 @@ struct CdtOptions {
   /// before refinement when the area and max_edge imply more, and during
   /// refinement when it reaches the limit.
   long long max_vertices = 0;
+  /// Insert vertices on a triangular lattice of spacing max_edge inside the
+  /// region before refining: nearly the same mesh, built several times faster.
+  bool lattice_seeds = false;
 };
 
 /// The triangle mesh of a binary mask (8-bit, non-zero = inside): outer
