@@ -256,3 +256,57 @@ TEST(Backtrack, FromTheBoundaryDistanceTransformReachesTheBoundary) {
   EXPECT_NEAR(path.back().y, 40.0, 1.0);
   EXPECT_NEAR(path.back().x, 60.3, 2.0);
 }
+
+TEST(Eikonal, CopiesShareTheSetUpAndSolveOnTheirOwn) {
+  const TriangleMesh mesh = meshFromMask(discMask(241, 115), {1.0, 4.0});
+  FastMarching a(mesh, MetricField::euclidean());
+  FastMarching b(a);
+  a.addSourcePoint({120.3, 119.6});
+  b.addSourcePoint({60.2, 110.4});
+  a.solve();
+  b.solve();
+  // First-order errors on a 4 px CGAL mesh: about 1 %.
+  EXPECT_NEAR(a.distanceAt({160.0, 120.0}), std::hypot(160.0 - 120.3, 120.0 - 119.6), 0.8);
+  EXPECT_NEAR(b.distanceAt({160.0, 120.0}), std::hypot(160.0 - 60.2, 120.0 - 110.4), 2.0);
+  EXPECT_EQ(&a.setup(), &b.setup());  // one set-up
+}
+
+TEST(Eikonal, AVertexSpeedDividesTheCost) {
+  const TriangleMesh mesh = meshFromMask(discMask(241, 115), {1.0, 4.0});
+  FastMarching fm(mesh, MetricField::euclidean());
+  fm.addSourcePoint({120.3, 119.6});
+  fm.solve();
+  const std::vector<double> unit = fm.distances();
+  fm.setVertexSpeed(std::vector<double>(mesh.vertexCount(), 0.25));
+  fm.clearSources();
+  fm.addSourcePoint({120.3, 119.6});
+  fm.solve();
+  for (size_t v = 0; v < unit.size(); v += 37) EXPECT_NEAR(fm.distances()[v], 4.0 * unit[v], 1e-9 * (1 + unit[v]));
+  // Zero speed: never reached.
+  std::vector<double> w(mesh.vertexCount(), 1.0);
+  const auto& X = mesh.vertices();
+  for (size_t v = 0; v < w.size(); ++v)
+    if (X[v].x > 150.0) w[v] = 0.0;
+  fm.setVertexSpeed(w);
+  fm.solve();
+  for (size_t v = 0; v < w.size(); ++v)
+    if (X[v].x > 151.0) EXPECT_TRUE(std::isinf(fm.distances()[v])) << X[v];
+  EXPECT_THROW(fm.setVertexSpeed(std::vector<double>(3, 1.0)), InvalidArgument);
+}
+
+TEST(Eikonal, TheTargetStopLeavesEnoughToBacktrack) {
+  // Stopped at the target, the geodesic from it is the one of a full solve.
+  const TriangleMesh mesh = meshFromMask(discMask(241, 115), {1.0, 4.0});
+  FastMarching full(mesh, MetricField::euclidean());
+  full.addSourcePoint({60.2, 110.4});
+  FastMarching part(full);
+  full.solve();
+  FastMarchingOptions o;
+  o.target = cv::Point2d(170.5, 140.2);
+  const FastMarchingSummary s = part.solve(o);
+  EXPECT_EQ(s.reason, StopReason::TargetReached);
+  EXPECT_LT(s.accepted, mesh.vertexCount());
+  const auto a = full.backtrack(*o.target), b = part.backtrack(*o.target);
+  ASSERT_EQ(a.size(), b.size());
+  for (size_t i = 0; i < a.size(); ++i) EXPECT_LT(cv::norm(a[i] - b[i]), 1e-9);
+}

@@ -121,6 +121,44 @@ TEST(CdtMesh, SizeCanFollowAMetric) {
     }
 }
 
+TEST(CdtMesh, AMetricSizeKeepsTheShapeBound) {
+  // The Euclidean metric as size metric measures edges in pixels: the mesh
+  // must be the plain one, shape bound included (CGAL's criteria have a
+  // virtual base that a derived criterion must construct itself).
+  const cv::Mat mask = discWithHole();
+  const MetricField E = MetricField::euclidean();
+  for (double bound : {0.125, 0.02}) {
+    CdtOptions plain{1.0, 8.0};
+    plain.shape_bound = bound;
+    CdtOptions metric = plain;
+    metric.size_metric = &E;
+    EXPECT_EQ(meshFromMask(mask, metric).vertexCount(), meshFromMask(mask, plain).vertexCount()) << bound;
+  }
+  CdtOptions loose{1.0, 0.0};
+  loose.shape_bound = 0.02;
+  CdtOptions strict{1.0, 0.0};
+  EXPECT_LT(meshFromMask(mask, loose).vertexCount(), meshFromMask(mask, strict).vertexCount());
+}
+
+TEST(CdtMesh, LatticeSeedsGiveACoarserMeshOfTheSameRegionAndQuality) {
+  const cv::Mat mask = discWithHole();
+  CdtOptions seeded{1.0, 6.0};
+  seeded.lattice_seeds = true;
+  const TriangleMesh a = meshFromMask(mask, seeded), b = meshFromMask(mask, {1.0, 6.0});
+  EXPECT_NEAR(totalArea(a), totalArea(b), 1e-6 * totalArea(b));
+  const MeshStatistics sa = meshStatistics(a);
+  EXPECT_GE(sa.min_angle_deg, 20.7 - 1e-6);  // CGAL's shape bound still holds
+  for (const cv::Vec3i& t : a.triangles())
+    for (int k = 0; k < 3; ++k) {
+      const cv::Point2d d = a.vertices()[t[k]] - a.vertices()[t[(k + 1) % 3]];
+      EXPECT_LE(std::hypot(d.x, d.y), 6.0 + 1e-9);
+    }
+  // Near-equilateral triangles of the full edge length: fewer vertices than
+  // refinement from the boundary alone, which undershoots the size bound.
+  EXPECT_LT(a.vertexCount(), b.vertexCount());
+  EXPECT_GT(a.vertexCount(), b.vertexCount() / 3);
+}
+
 TEST(CdtMesh, AnnulusOfTheCamera) {
   const UnifiedCamera cam(catageo::test::baseParameters(15.0 / 17.0));
   const TriangleMesh m = meshAnnulus(cam, {0.25, 10.0});

@@ -131,3 +131,58 @@ TEST(Planning, StraightCorridorPathFollowsTheMedialAxis) {
   EXPECT_NEAR(p.length_px, 100.0, 1.0);
   EXPECT_NEAR(p.min_clearance, 49.5, 2.0);
 }
+
+TEST(Planning, ExactClearanceMatchesTheDistanceToTheBoundary) {
+  // A disc of radius R: the clearance at distance r from its centre is R - r
+  // in pixels; on the floor and the sphere it is the distance to the
+  // nearest rim point, computed here from the camera model directly.
+  const UnifiedCamera cam = readCalibration(kScenes + "corridor_indoor_hyperbolic.yaml");
+  cv::Mat mask(600, 800, CV_8U, cv::Scalar(0));
+  const cv::Point2d c(520.0, 300.0);
+  const double R = 60.0;
+  cv::circle(mask, {520, 300}, static_cast<int>(R), cv::Scalar(255), -1);
+  const FreeSpaceMesh space(mask, cam);
+  const FloorPlane floor = FloorPlane::of(cam, 10.0);
+  for (const cv::Point2d p : {cv::Point2d(520, 300), cv::Point2d(540.5, 310.2), cv::Point2d(490, 280)}) {
+    const double r = std::hypot(p.x - c.x, p.y - c.y);
+    // The mesh's boundary lies within a pixel of the drawn circle.
+    EXPECT_NEAR(space.clearanceAt(p, PathMetric::Euclidean), R - r, 1.0) << p;
+    double floor_best = INFINITY, sphere_best = INFINITY;
+    for (int i = 0; i < 3600; ++i) {
+      const double a = 2.0 * CV_PI * i / 3600;
+      const cv::Point2d b(c.x + R * std::cos(a), c.y + R * std::sin(a));
+      floor_best = std::min(floor_best, floorDistance(cam, floor, p, b));
+      sphere_best = std::min(sphere_best, sphereAngle(cam, p, b));
+    }
+    const double floor_px = floorDistance(cam, floor, p, p + cv::Point2d(1, 0));  // metres per pixel here
+    EXPECT_NEAR(space.clearanceAt(p, PathMetric::Floor), floor_best, 1.5 * floor_px) << p;
+    EXPECT_NEAR(space.clearanceAt(p, PathMetric::Riemannian), floor_best, 1.5 * floor_px) << p;
+    EXPECT_NEAR(space.clearanceAt(p, PathMetric::Sphere), sphere_best, 1.5 * sphereAngle(cam, p, p + cv::Point2d(1, 0)));
+  }
+  EXPECT_TRUE(std::isnan(space.clearanceAt({399.5, 299.5 - 590}, PathMetric::Floor)));
+}
+
+TEST(Planning, PlannersShareOneMeshAndTheDefaultIsTheFloorMetric) {
+  const std::string name = "obstacles_indoor_parabolic";
+  const UnifiedCamera cam = readCalibration(kScenes + name + ".yaml");
+  const cv::Mat label = cv::imread(kScenes + name + "_label.png", cv::IMREAD_GRAYSCALE);
+  auto space = std::make_shared<const FreeSpaceMesh>(label, cam);
+  const PathPlanner riemannian(space);
+  PlanningOptions eo;
+  eo.metric = PathMetric::Euclidean;
+  const PathPlanner euclidean(space, eo);
+  EXPECT_EQ(&riemannian.mesh(), &euclidean.mesh());
+  EXPECT_EQ(riemannian.metric(), PathMetric::Floor);  // floor_height is known
+  const cv::Point2d start = pixelOf(cam, scenePoint(name, "start")), goal = pixelOf(cam, scenePoint(name, "goal"));
+  const PlannedPath shared = riemannian.plan(start, goal);
+  PlanningOptions fo;
+  fo.metric = PathMetric::Floor;
+  const PlannedPath own = planPath(label, cam, start, goal, fo);
+  EXPECT_EQ(shared.metric, PathMetric::Floor);
+  ASSERT_EQ(shared.pixels.size(), own.pixels.size());
+  EXPECT_DOUBLE_EQ(shared.length_m, own.length_m);
+  // Without floor_height the default is the sphere metric.
+  CameraParameters p = cam.parameters();
+  p.floor_height = 0.0;
+  EXPECT_EQ(PathPlanner(label, UnifiedCamera(p)).metric(), PathMetric::Sphere);
+}

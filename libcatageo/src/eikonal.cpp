@@ -67,11 +67,13 @@ struct FastMarchingData {
   std::vector<cv::Vec3d> scaled;  // G / W^2 per vertex with a speed, else empty
   std::vector<std::pair<int, double>> source_vertices;
   std::vector<cv::Point2d> source_points;
+  std::vector<int> source_triangles;  // the triangle of each point source
   std::vector<double> dist;
   std::vector<uint8_t> state;
   std::vector<uint8_t> is_vertex_source;  // by addSourceVertex or addBoundarySources
   std::vector<int> vertex_sources;
   std::vector<cv::Vec2d> grad;  // per-vertex gradient of the last solution
+  std::vector<uint8_t> target_flag;
   VertexHeap<double> heap;
   bool solved = false;
 
@@ -299,6 +301,7 @@ FastMarching::FastMarching(const FastMarching& other) : d_(std::make_unique<Fast
   d_->scaled = other.d_->scaled;
   d_->source_vertices = other.d_->source_vertices;
   d_->source_points = other.d_->source_points;
+  d_->source_triangles = other.d_->source_triangles;
   d_->vertex_sources = other.d_->vertex_sources;
   d_->is_vertex_source = other.d_->is_vertex_source;
   const size_t nv = mesh().vertexCount();
@@ -341,6 +344,7 @@ void FastMarching::setVertexSpeed(const std::vector<double>& speed) {
 void FastMarching::clearSources() {
   d_->source_vertices.clear();
   d_->source_points.clear();
+  d_->source_triangles.clear();
   for (int v : d_->vertex_sources) d_->is_vertex_source[v] = 0;
   d_->vertex_sources.clear();
   d_->solved = false;
@@ -410,6 +414,18 @@ void FastMarching::addSourcePoint(const cv::Point2d& p, double radius) {
         if (ring || within(w)) visit(w);
       }
   }
+  // With a speed, one speed for the whole seeded ball, the source's
+  // (interpolated in its triangle): the ball's distances stay a cone.
+  double source_speed = 1.0;
+  if (!d.scaled.empty()) {
+    source_speed = 0.0;
+    for (int k = 0; k < 3; ++k) {
+      const int v = T[loc.triangle][k];
+      const double w = std::sqrt(sh.g[v][0] / d.scaled[v][0]);  // scaled = G / W^2
+      source_speed += loc.weights[k] * (std::isfinite(w) ? w : 0.0);
+    }
+    if (!(source_speed > 0.0)) throw InvalidArgument("fast marching: the speed is zero at the source point");
+  }
   bool any = false;
   for (const int v : seeds) {
     seen[v] = detail::kFar;
@@ -420,16 +436,13 @@ void FastMarching::addSourcePoint(const cv::Point2d& p, double radius) {
       const cv::Vec3d& g = sh.g[v];
       len = std::sqrt(g[0] * e[0] * e[0] + 2.0 * g[1] * e[0] * e[1] + g[2] * e[1] * e[1]);
     }
-    if (!d.scaled.empty()) {  // the speed at the source's vertices scales its local lengths
-      const double s = d.scaled[v][0] / sh.g[v][0];
-      len *= std::sqrt(s);
-      if (!std::isfinite(len)) continue;
-    }
+    if (!d.scaled.empty()) len /= source_speed;  // the local lengths in G / W^2
     d.source_vertices.emplace_back(v, len);
     any = true;
   }
   if (!any) throw InvalidArgument("fast marching: the metric is undefined at the source point");
   d.source_points.push_back(p);
+  d.source_triangles.push_back(loc.triangle);
   d.solved = false;
 }
 
@@ -460,7 +473,9 @@ FastMarchingSummary FastMarching::solve(const FastMarchingOptions& options) {
   const auto t0 = std::chrono::steady_clock::now();
   const int nv = static_cast<int>(sh.mesh.vertexCount());
   std::fill(d.dist.begin(), d.dist.end(), kInf);
-  for (int v = 0; v < nv; ++v) d.state[v] = sh.valid[v] ? detail::kFar : detail::kInvalid;
+  // Vertices where the metric is undefined, or the speed zero, never take part.
+  for (int v = 0; v < nv; ++v)
+    d.state[v] = sh.valid[v] && (d.scaled.empty() || std::isfinite(d.scaled[v][0])) ? detail::kFar : detail::kInvalid;
   d.heap.clear();
 
   FastMarchingSummary summary;
@@ -476,11 +491,24 @@ FastMarchingSummary FastMarching::solve(const FastMarchingOptions& options) {
   }
   if (summary.sources == 0) throw InvalidArgument("fast marching: every source lies where the metric is undefined");
 
-  cv::Vec3i target(-1, -1, -1);
+  // The target: its triangle's vertices and their one-ring, enough for the
+  // gradients that backtracking from it reads.
+  std::vector<int> target;
   if (options.target) {
     const MeshLocation loc = sh.mesh.locate(*options.target);
     if (!loc.inside()) throw InvalidArgument("fast marching: the target is outside the mesh");
-    target = sh.mesh.triangles()[loc.triangle];
+    const cv::Vec3i& tri = sh.mesh.triangles()[loc.triangle];
+    for (int k = 0; k < 3; ++k)
+      for (const int* it = sh.mesh.incidentBegin(tri[k]); it != sh.mesh.incidentEnd(tri[k]); ++it)
+        for (int j = 0; j < 3; ++j) target.push_back(sh.mesh.triangles()[*it][j]);
+    std::sort(target.begin(), target.end());
+    target.erase(std::unique(target.begin(), target.end()), target.end());
+  }
+  size_t target_left = 0;
+  for (int v : target) target_left += d.state[v] != detail::kInvalid;
+  if (!target.empty()) {
+    d.target_flag.assign(nv, 0);
+    for (int v : target) d.target_flag[v] = 1;
   }
 
   double* D = d.dist.data();
@@ -525,8 +553,7 @@ FastMarchingSummary FastMarching::solve(const FastMarchingOptions& options) {
       summary.reason = StopReason::Callback;
       break;
     }
-    if (target[0] >= 0 && S[target[0]] == detail::kAccepted && S[target[1]] == detail::kAccepted &&
-        S[target[2]] == detail::kAccepted) {
+    if (!target.empty() && d.target_flag[v] && --target_left == 0) {
       summary.reason = StopReason::TargetReached;
       break;
     }
@@ -629,15 +656,18 @@ std::vector<cv::Point2d> FastMarching::backtrack(const cv::Point2d& start,
     return true;
   };
   // Vertex and boundary sources end the path when it reaches their
-  // triangles; a point source when the path is within 2 px of it (the
-  // vertices it seeds carry exact local distances, so the descent goes on
-  // through them).
+  // triangles; a point source when the path is within 2 px of it or in its
+  // triangle, whose vertices carry exact local distances: the rest is the
+  // straight segment.
   auto touchesSource = [&](int tri) {
     return d.is_vertex_source[T[tri][0]] || d.is_vertex_source[T[tri][1]] || d.is_vertex_source[T[tri][2]];
   };
-  auto nearPointSource = [&](const cv::Point2d& p) {
-    for (const cv::Point2d& s : d.source_points)
+  auto nearPointSource = [&](const cv::Point2d& p, int tri = -1) {
+    for (size_t i = 0; i < d.source_points.size(); ++i) {
+      const cv::Point2d& s = d.source_points[i];
+      if (tri >= 0 && tri == d.source_triangles[i]) return true;
       if (std::hypot(s.x - p.x, s.y - p.y) <= std::max(2.0, 4.0 * o.step)) return true;
+    }
     return false;
   };
   auto finish = [&](std::vector<cv::Point2d>& path, int tri) {
@@ -669,7 +699,7 @@ std::vector<cv::Point2d> FastMarching::backtrack(const cv::Point2d& start,
   if (!direction(start, k1, tri)) {
     const MeshLocation loc = d.mesh().locate(start);
     if (!loc.inside()) throw GeodesicError("backtrack: the start " + where.str() + " is outside the mesh");
-    if (nearPointSource(start)) {  // on a source already
+    if (nearPointSource(start, loc.triangle)) {  // on a source already
       finish(path, -1);
       return path;
     }
@@ -683,7 +713,7 @@ std::vector<cv::Point2d> FastMarching::backtrack(const cv::Point2d& start,
   size_t since_progress = 0;
   cv::Point2d p = start;
   for (size_t step = 0; step < o.max_steps; ++step) {
-    if (nearPointSource(p)) {
+    if (nearPointSource(p, tri)) {
       finish(path, -1);
       return path;
     }
@@ -713,9 +743,9 @@ std::vector<cv::Point2d> FastMarching::backtrack(const cv::Point2d& start,
         tri = tn;
       } else {
         const MeshLocation loc = d.mesh().locate(next);
-        if (loc.inside() && (touchesSource(loc.triangle) || nearPointSource(next))) {
+        if (loc.inside() && (touchesSource(loc.triangle) || nearPointSource(next, loc.triangle))) {
           path.push_back(next);
-          finish(path, nearPointSource(next) ? -1 : loc.triangle);
+          finish(path, nearPointSource(next, loc.triangle) ? -1 : loc.triangle);
           return path;
         }
       }

@@ -538,6 +538,9 @@ FastMarchingSummary GridFastMarching::solve(const FastMarchingOptions& options) 
   uint8_t* S = d.state.data();
   std::fill(d.dist.begin(), d.dist.end(), kNaNf);
   std::copy(d.marchable.begin(), d.marchable.end(), d.state.begin());
+  if (!d.inv_w2.empty())  // pixels of zero speed are never reached
+    for (size_t i = 0; i < d.inv_w2.size(); ++i)
+      if (!(d.inv_w2[i] < INFINITY)) d.state[i] = kOutside;
   d.heap.clear();
 
   FastMarchingSummary summary;

@@ -34,8 +34,11 @@ class MetricSizeCriteria : public CGAL::Delaunay_mesh_size_criteria_2<CDT> {
   using Base = CGAL::Delaunay_mesh_size_criteria_2<CDT>;
 
  public:
+  // Delaunay_mesh_criteria_2 is a virtual base: the most derived class
+  // constructs it, or its shape bound silently stays CGAL's default 0.125.
   MetricSizeCriteria(double shape_bound, double size_bound, const MetricField* metric, double scale)
-      : Base(shape_bound, size_bound), metric_(metric), scale_(scale) {}
+      : CGAL::Delaunay_mesh_criteria_2<CDT>(shape_bound), Base(shape_bound, size_bound), metric_(metric),
+        scale_(scale) {}
 
   class Is_bad : public Base::Is_bad {
    public:

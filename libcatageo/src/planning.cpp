@@ -2,6 +2,8 @@
 #include <catageo/metric.hpp>
 #include <catageo/planning.hpp>
 
+#include "nearest.hpp"
+
 #include <opencv2/imgproc.hpp>
 
 #include <algorithm>
@@ -14,6 +16,7 @@ namespace catageo {
 
 const char* toString(PathMetric metric) {
   switch (metric) {
+    case PathMetric::Riemannian: return "riemannian";
     case PathMetric::Sphere: return "sphere";
     case PathMetric::Floor: return "floor";
     case PathMetric::Euclidean: return "euclidean";
@@ -33,15 +36,6 @@ std::string describe(const cv::Point2d& p) {
   return os.str();
 }
 
-MetricField metricOf(PathMetric m, const UnifiedCamera& cam, double floor_radius) {
-  switch (m) {
-    case PathMetric::Sphere: return MetricField::sphere(cam);
-    case PathMetric::Floor: return MetricField::floor(cam, FloorPlane::of(cam, floor_radius));
-    case PathMetric::Euclidean: break;
-  }
-  return MetricField::euclidean();
-}
-
 double sampleMax(const std::vector<double>& v) {
   double m = 0.0;
   for (double x : v)
@@ -49,30 +43,180 @@ double sampleMax(const std::vector<double>& v) {
   return m;
 }
 
+int metricIndex(PathMetric m) { return static_cast<int>(m); }
+
 }  // namespace
 
-struct PathPlanner::Impl {
+// --- FreeSpaceMesh ------------------------------------------------------------
+
+struct FreeSpaceMesh::Impl {
   UnifiedCamera camera;
-  PlanningOptions options;
+  double floor_radius;
+  bool has_floor;
   TriangleMesh mesh;
-  std::vector<double> f1;        // planning metric
-  std::vector<double> f1_floor;  // metres, empty without floor
-  cv::Mat speed;                 // CV_64F per pixel
-  std::unique_ptr<FastMarching> f2;  // solver of G / W^2, one goal at a time
-  mutable std::mutex f2_mutex;       // plan() is const and may be called concurrently
+  double mesh_seconds = 0.0;
+  // Per metric (indexed by PathMetric), made on first use.
+  struct PerMetric {
+    std::once_flag once;
+    std::unique_ptr<FastMarching> solver;
+    std::vector<double> clearance;
+    // The boundary samples in the metric's ambient space (pixels, floor
+    // metres, unit rays), for exact clearance at any point.
+    detail::NearestPoints<2> plane;
+    detail::NearestPoints<3> rays;
+  };
+  mutable PerMetric per[4];
+  std::vector<cv::Point2d> boundary;  // the mesh's boundary edges sampled every half pixel
+
+  // The ambient point of pixel u in metric m: false where there is none.
+  bool ambient(PathMetric m, const cv::Point2d& u, std::array<double, 3>& a) const {
+    if (m == PathMetric::Euclidean) {
+      a = {u.x, u.y, 0.0};
+      return true;
+    }
+    cv::Vec3d X;
+    if (m == PathMetric::Floor) {
+      if (!floorPoint(camera, floor_plane, {u.x, u.y}, X)) return false;
+    } else if (!camera.lift({u.x, u.y}, X)) {
+      return false;
+    }
+    a = {X[0], X[1], X[2]};
+    return true;
+  }
+  FloorPlane floor_plane;
+
+  Impl(const UnifiedCamera& c, double r) : camera(c), floor_radius(r), has_floor(c.parameters().floor_height > 0.0) {}
+
+  MetricField metricOf(PathMetric m) const {
+    switch (m) {
+      case PathMetric::Sphere: return MetricField::sphere(camera);
+      case PathMetric::Floor: return MetricField::floor(camera, FloorPlane::of(camera, floor_radius));
+      default: return MetricField::euclidean();
+    }
+  }
+
+  PerMetric& of(PathMetric m) const {
+    PerMetric& p = per[metricIndex(m)];
+    std::call_once(p.once, [&] {
+      if (m == PathMetric::Floor && !has_floor)
+        throw DataError("calibration", "floor_height", "missing: the floor metric needs the viewpoint's height");
+      auto fm = std::make_unique<FastMarching>(mesh, metricOf(m));
+      FastMarching f1(*fm);
+      f1.addBoundarySources();
+      f1.solve();
+      p.clearance = f1.distances();
+      p.solver = std::move(fm);
+      std::vector<std::array<double, 2>> plane;
+      std::vector<std::array<double, 3>> rays;
+      for (const cv::Point2d& b : boundary) {
+        std::array<double, 3> a;
+        if (!ambient(m, b, a)) continue;
+        if (m == PathMetric::Sphere)
+          rays.push_back(a);
+        else
+          plane.push_back({a[0], a[1]});
+      }
+      p.plane = detail::NearestPoints<2>(std::move(plane));
+      p.rays = detail::NearestPoints<3>(std::move(rays));
+    });
+    return p;
+  }
+
+  // The distance from u to the nearest boundary sample in metric m (the
+  // shortest path to the complement is a straight segment, or a great
+  // circle, that stays inside the free space until it gets there).
+  double exactClearance(PathMetric m, const cv::Point2d& u) const {
+    const PerMetric& p = of(m);
+    std::array<double, 3> a;
+    if (!ambient(m, u, a)) return kNaN;
+    if (m == PathMetric::Sphere) {
+      if (p.rays.empty()) return kNaN;
+      const double chord = std::sqrt(p.rays.nearestSquared(a));
+      return 2.0 * std::asin(std::min(1.0, 0.5 * chord));
+    }
+    if (p.plane.empty()) return kNaN;
+    return std::sqrt(p.plane.nearestSquared({a[0], a[1]}));
+  }
+};
+
+FreeSpaceMesh::FreeSpaceMesh(cv::InputArray free_mask, const UnifiedCamera& camera, const CdtOptions& options,
+                             double floor_radius)
+    : impl_(std::make_unique<Impl>(camera, floor_radius)) {
+  const auto t0 = std::chrono::steady_clock::now();
+  if (!(floor_radius > 0.0) || !std::isfinite(floor_radius))
+    throw InvalidArgument("planning: floor_radius must be > 0 m");
+  const cv::Mat m = free_mask.getMat();
+  if (m.empty() || m.type() != CV_8U) throw DataError("mask", "", "the free-space mask must be CV_8U");
+  if (m.size() != camera.imageSize())
+    throw DataError("mask", "", "the mask size differs from the calibration's image size");
+  const cv::Mat free = (m != 0) & camera.domainMask();
+  if (cv::countNonZero(free) == 0) throw PlanningError(PlanningError::Reason::EmptyFreeSpace, "the free space is empty");
+  try {
+    impl_->mesh = meshFromMask(free, options);
+  } catch (const SizeLimitError&) {
+    throw;  // not a free-space problem
+  } catch (const DataError&) {
+    throw PlanningError(PlanningError::Reason::EmptyFreeSpace, "the free space has no region large enough to plan in");
+  }
+  if (impl_->has_floor) impl_->floor_plane = FloorPlane::of(camera, floor_radius);
+  // The boundary edges (one triangle), sampled every half pixel.
+  const TriangleMesh& mesh = impl_->mesh;
+  for (int t = 0; t < static_cast<int>(mesh.triangleCount()); ++t)
+    for (int e = 0; e < 3; ++e) {
+      if (mesh.neighbour(t, e) >= 0) continue;
+      const cv::Point2d a = mesh.vertices()[mesh.triangles()[t][e]];
+      const cv::Point2d b = mesh.vertices()[mesh.triangles()[t][(e + 1) % 3]];
+      const int n = std::max(1, static_cast<int>(std::ceil(2.0 * std::hypot(b.x - a.x, b.y - a.y))));
+      for (int i = 0; i < n; ++i) impl_->boundary.push_back(a + (b - a) * (static_cast<double>(i) / n));
+    }
+  impl_->mesh_seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+}
+
+FreeSpaceMesh::~FreeSpaceMesh() = default;
+
+const TriangleMesh& FreeSpaceMesh::mesh() const { return impl_->mesh; }
+const UnifiedCamera& FreeSpaceMesh::camera() const { return impl_->camera; }
+double FreeSpaceMesh::floorRadius() const { return impl_->floor_radius; }
+bool FreeSpaceMesh::hasFloor() const { return impl_->has_floor; }
+double FreeSpaceMesh::meshSeconds() const { return impl_->mesh_seconds; }
+
+PathMetric FreeSpaceMesh::resolve(PathMetric metric) const {
+  if (metric == PathMetric::Riemannian) return impl_->has_floor ? PathMetric::Floor : PathMetric::Sphere;
+  return metric;
+}
+
+const std::vector<double>& FreeSpaceMesh::clearance(PathMetric metric) const {
+  return impl_->of(resolve(metric)).clearance;
+}
+
+const FastMarching& FreeSpaceMesh::solver(PathMetric metric) const { return *impl_->of(resolve(metric)).solver; }
+
+double FreeSpaceMesh::clearanceAt(const cv::Point2d& p, PathMetric metric) const {
+  return impl_->exactClearance(resolve(metric), p);
+}
+
+// --- PathPlanner -------------------------------------------------------------
+
+struct PathPlanner::Impl {
+  std::shared_ptr<const FreeSpaceMesh> space;
+  PlanningOptions options;
+  PathMetric metric;
+  const std::vector<double>* f1 = nullptr;        // planning metric
+  const std::vector<double>* f1_floor = nullptr;  // metres, null without floor
+  std::unique_ptr<FastMarching> f2;  // set up in G with speed W; plan() copies it
   double saturation = 0.0;
   double setup_seconds = 0.0;
-  bool has_floor = false;
 
-  Impl(const UnifiedCamera& c, const PlanningOptions& o) : camera(c), options(o) {}
+  const UnifiedCamera& camera() const { return space->camera(); }
+  const TriangleMesh& mesh() const { return space->mesh(); }
 
   // The free point nearest to p (a vertex with positive clearance).
   cv::Point2d snap(const cv::Point2d& p) const {
     double best = INFINITY;
     cv::Point2d out = p;
-    const auto& X = mesh.vertices();
+    const auto& X = mesh().vertices();
     for (size_t v = 0; v < X.size(); ++v) {
-      if (!(f1[v] > 0.0)) continue;
+      if (!((*f1)[v] > 0.0)) continue;
       const double d = std::hypot(X[v].x - p.x, X[v].y - p.y);
       if (d < best) {
         best = d;
@@ -85,76 +229,52 @@ struct PathPlanner::Impl {
   cv::Point2d checkFree(const cv::Point2d& p, bool is_start) const {
     const auto reason = is_start ? PlanningError::Reason::StartNotFree : PlanningError::Reason::GoalNotFree;
     const std::string what = std::string(is_start ? "start " : "goal ") + describe(p);
-    const cv::Size s = camera.imageSize();
+    const cv::Size s = camera().imageSize();
     if (!(p.x >= 0 && p.y >= 0 && p.x <= s.width - 1.0 && p.y <= s.height - 1.0) && !options.snap)
       throw PlanningError(reason, what + " is outside the image");
-    if (camera.radius(p) <= camera.parameters().blind_radius && !options.snap)
+    if (camera().radius(p) <= camera().parameters().blind_radius && !options.snap)
       throw PlanningError(reason, what + " is in the central blind spot");
-    const MeshLocation loc = mesh.locate(p);
+    const MeshLocation loc = mesh().locate(p);
     if (loc.inside()) return p;
     if (options.snap) return snap(p);
-    if (!camera.inMirror(p)) throw PlanningError(reason, what + " is outside the mirror");
+    if (!camera().inMirror(p)) throw PlanningError(reason, what + " is outside the mirror");
     throw PlanningError(reason, what + " is not in the free space (an obstacle)");
   }
 };
 
 PathPlanner::PathPlanner(cv::InputArray free_mask, const UnifiedCamera& camera, const PlanningOptions& o)
-    : impl_(std::make_unique<Impl>(camera, o)) {
+    : PathPlanner(std::make_shared<const FreeSpaceMesh>(free_mask, camera, o.mesh, o.floor_radius), o) {}
+
+PathPlanner::PathPlanner(std::shared_ptr<const FreeSpaceMesh> space, const PlanningOptions& o)
+    : impl_(std::make_unique<Impl>()) {
   const auto t0 = std::chrono::steady_clock::now();
+  if (!space) throw InvalidArgument("planning: no free-space mesh");
   if (!(o.min_speed > 0.0 && o.min_speed <= 1.0))
     throw InvalidArgument("planning: min_speed must be in (0, 1]");
   if (!(o.saturation >= 0.0) || !std::isfinite(o.saturation))
     throw InvalidArgument("planning: saturation must be >= 0 (0 = automatic)");
-  const cv::Mat m = free_mask.getMat();
-  if (m.empty() || m.type() != CV_8U) throw DataError("mask", "", "the free-space mask must be CV_8U");
-  if (m.size() != camera.imageSize())
-    throw DataError("mask", "", "the mask size differs from the calibration's image size");
   Impl& d = *impl_;
-  d.has_floor = camera.parameters().floor_height > 0.0;
-  if (o.metric == PathMetric::Floor && !d.has_floor)
+  d.space = std::move(space);
+  d.options = o;
+  d.metric = d.space->resolve(o.metric);
+  if (d.metric == PathMetric::Floor && !d.space->hasFloor())
     throw DataError("calibration", "floor_height", "missing: the floor metric needs the viewpoint's height");
-  const cv::Mat free = (m != 0) & camera.domainMask();
-  if (cv::countNonZero(free) == 0) throw PlanningError(PlanningError::Reason::EmptyFreeSpace, "the free space is empty");
-  try {
-    d.mesh = meshFromMask(free, o.mesh);
-  } catch (const SizeLimitError&) {
-    throw;  // not a free-space problem
-  } catch (const DataError&) {
-    throw PlanningError(PlanningError::Reason::EmptyFreeSpace, "the free space has no region large enough to plan in");
-  }
 
   // F1: the distance from the free-space boundary.
-  const MetricField G = metricOf(o.metric, camera, o.floor_radius);
-  {
-    FastMarching fm(d.mesh, G);
-    fm.addBoundarySources();
-    fm.solve();
-    d.f1 = fm.distances();
-  }
-  if (d.has_floor) {
-    if (o.metric == PathMetric::Floor) {
-      d.f1_floor = d.f1;
-    } else {
-      FastMarching fm(d.mesh, metricOf(PathMetric::Floor, camera, o.floor_radius));
-      fm.addBoundarySources();
-      fm.solve();
-      d.f1_floor = fm.distances();
-    }
-  }
-  d.saturation = o.saturation > 0.0 ? o.saturation : sampleMax(d.f1);
+  d.f1 = &d.space->clearance(d.metric);
+  if (d.space->hasFloor()) d.f1_floor = &d.space->clearance(PathMetric::Floor);
+  d.saturation = o.saturation > 0.0 ? o.saturation : sampleMax(*d.f1);
   if (!(d.saturation > 0.0))
     throw PlanningError(PlanningError::Reason::EmptyFreeSpace, "the free space has no interior");
 
-  // W = clamp(F1 / F1_sat, w_min, 1) as an image, and G2 = G / W^2.
-  const cv::Mat f1img = d.mesh.rasterize(d.f1, camera.imageSize());
-  d.speed.create(f1img.size(), CV_64F);
-  for (int y = 0; y < f1img.rows; ++y)
-    for (int x = 0; x < f1img.cols; ++x) {
-      const float f = f1img.at<float>(y, x);
-      d.speed.at<double>(y, x) =
-          std::isfinite(f) ? std::clamp(f / d.saturation, o.min_speed, 1.0) : o.min_speed;
-    }
-  d.f2 = std::make_unique<FastMarching>(d.mesh, G.scaledBySpeed(d.speed));
+  // W = clamp(F1 / F1_sat, w_min, 1) per vertex, and G2 = G / W^2.
+  std::vector<double> speed(d.f1->size());
+  for (size_t v = 0; v < speed.size(); ++v) {
+    const double f = (*d.f1)[v];
+    speed[v] = std::isfinite(f) ? std::clamp(f / d.saturation, o.min_speed, 1.0) : o.min_speed;
+  }
+  d.f2 = std::make_unique<FastMarching>(d.space->solver(d.metric));
+  d.f2->setVertexSpeed(speed);
   d.setup_seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
 }
 
@@ -162,15 +282,17 @@ PathPlanner::~PathPlanner() = default;
 PathPlanner::PathPlanner(PathPlanner&&) noexcept = default;
 PathPlanner& PathPlanner::operator=(PathPlanner&&) noexcept = default;
 
-const TriangleMesh& PathPlanner::mesh() const { return impl_->mesh; }
+const TriangleMesh& PathPlanner::mesh() const { return impl_->mesh(); }
+const std::shared_ptr<const FreeSpaceMesh>& PathPlanner::space() const { return impl_->space; }
+PathMetric PathPlanner::metric() const { return impl_->metric; }
 double PathPlanner::saturation() const { return impl_->saturation; }
 double PathPlanner::setupSeconds() const { return impl_->setup_seconds; }
 
-cv::Mat PathPlanner::clearanceMap() const { return impl_->mesh.rasterize(impl_->f1, impl_->camera.imageSize()); }
+cv::Mat PathPlanner::clearanceMap() const { return impl_->mesh().rasterize(*impl_->f1, impl_->camera().imageSize()); }
 
 cv::Mat PathPlanner::floorClearanceMap() const {
-  if (impl_->f1_floor.empty()) return {};
-  return impl_->mesh.rasterize(impl_->f1_floor, impl_->camera.imageSize());
+  if (!impl_->f1_floor) return {};
+  return impl_->mesh().rasterize(*impl_->f1_floor, impl_->camera().imageSize());
 }
 
 PlannedPath PathPlanner::plan(const cv::Point2d& startIn, const cv::Point2d& goalIn,
@@ -178,27 +300,29 @@ PlannedPath PathPlanner::plan(const cv::Point2d& startIn, const cv::Point2d& goa
   const Impl& d = *impl_;
   const auto t0 = std::chrono::steady_clock::now();
   PlannedPath out;
-  out.metric = d.options.metric;
+  out.metric = d.metric;
   out.saturation = d.saturation;
   out.start = d.checkFree(startIn, true);
   out.goal = d.checkFree(goalIn, false);
+  const UnifiedCamera& cam = d.camera();
 
+  // F2 from the goal, in this call's own solver (the set-up is shared);
+  // only as far as the start unless the whole potential is wanted.
+  FastMarching f2(*d.f2);
+  f2.addSourcePoint(out.goal);
+  FastMarchingOptions fo;
+  if (!potential.needed()) fo.target = out.start;
+  f2.solve(fo);
+  if (!std::isfinite(f2.distanceAt(out.start)))
+    throw PlanningError(PlanningError::Reason::NotConnected,
+                        "start " + describe(out.start) + " and goal " + describe(out.goal) +
+                            " are in parts of the free space that do not connect");
+  if (potential.needed()) f2.raster(cam.imageSize()).copyTo(potential);
   std::vector<cv::Point2d> path;
-  {
-    std::lock_guard<std::mutex> lock(d.f2_mutex);
-    d.f2->clearSources();
-    d.f2->addSourcePoint(out.goal);
-    d.f2->solve();
-    if (!std::isfinite(d.f2->distanceAt(out.start)))
-      throw PlanningError(PlanningError::Reason::NotConnected,
-                          "start " + describe(out.start) + " and goal " + describe(out.goal) +
-                              " are in parts of the free space that do not connect");
-    if (potential.needed()) d.f2->raster(d.camera.imageSize()).copyTo(potential);
-    try {
-      path = d.f2->backtrack(out.start, d.options.backtrack);
-    } catch (const GeodesicError& e) {
-      throw PlanningError(PlanningError::Reason::PathFailed, e.what());
-    }
+  try {
+    path = f2.backtrack(out.start, d.options.backtrack);
+  } catch (const GeodesicError& e) {
+    throw PlanningError(PlanningError::Reason::PathFailed, e.what());
   }
   out.pixels = path;
 
@@ -210,22 +334,23 @@ PlannedPath PathPlanner::plan(const cv::Point2d& startIn, const cv::Point2d& goa
   out.length_px = n ? out.arc_length.back() : 0.0;
   if (out.length_px > 0)
     for (double& a : out.arc_length) a /= out.length_px;
-  out.length_rad = metricLength(MetricField::sphere(d.camera), path);
-  const FloorPlane floor = d.has_floor ? FloorPlane::of(d.camera, d.options.floor_radius) : FloorPlane{};
+  out.length_rad = metricLength(MetricField::sphere(cam), path);
+  const bool has_floor = d.space->hasFloor();
+  const FloorPlane floor = has_floor ? FloorPlane::of(cam, d.space->floorRadius()) : FloorPlane{};
   for (const cv::Point2d& p : path) {
     cv::Vec3d s, X;
-    out.sphere.push_back(d.camera.lift({p.x, p.y}, s) ? s : cv::Vec3d(kNaN, kNaN, kNaN));
-    if (d.has_floor) out.floor.push_back(floorPoint(d.camera, floor, {p.x, p.y}, X) ? X : cv::Vec3d(kNaN, kNaN, kNaN));
+    out.sphere.push_back(cam.lift({p.x, p.y}, s) ? s : cv::Vec3d(kNaN, kNaN, kNaN));
+    if (has_floor) out.floor.push_back(floorPoint(cam, floor, {p.x, p.y}, X) ? X : cv::Vec3d(kNaN, kNaN, kNaN));
   }
-  if (d.has_floor) out.length_m = metricLength(MetricField::floor(d.camera, floor), path);
+  if (has_floor) out.length_m = metricLength(MetricField::floor(cam, floor), path);
 
-  auto along = [&](const std::vector<double>& f, std::vector<double>& values, double& lo, double& mean) {
+  auto along = [&](PathMetric m, std::vector<double>& values, double& lo, double& mean) {
     values.clear();
     double sum = 0.0;
     size_t k = 0;
     lo = INFINITY;
     for (const cv::Point2d& p : path) {
-      const double v = d.mesh.interpolate(f, p);
+      const double v = d.space->clearanceAt(p, m);
       values.push_back(v);
       if (std::isfinite(v)) {
         lo = std::min(lo, v);
@@ -236,8 +361,8 @@ PlannedPath PathPlanner::plan(const cv::Point2d& startIn, const cv::Point2d& goa
     mean = k ? sum / k : kNaN;
     if (!k) lo = kNaN;
   };
-  along(d.f1, out.clearance, out.min_clearance, out.mean_clearance);
-  if (d.has_floor) along(d.f1_floor, out.clearance_m, out.min_clearance_m, out.mean_clearance_m);
+  along(d.metric, out.clearance, out.min_clearance, out.mean_clearance);
+  if (d.f1_floor) along(PathMetric::Floor, out.clearance_m, out.min_clearance_m, out.mean_clearance_m);
   for (double c : out.clearance)
     out.speed.push_back(std::isfinite(c) ? std::clamp(c / d.saturation, d.options.min_speed, 1.0) : d.options.min_speed);
   out.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();

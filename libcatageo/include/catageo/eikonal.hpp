@@ -52,8 +52,9 @@ struct FastMarchingOptions {
   /// Stop once the front passes this distance: only D <= max_distance is
   /// computed, everything beyond stays +inf.
   double max_distance = std::numeric_limits<double>::infinity();
-  /// Stop once the triangle containing this point is accepted (on the
-  /// lattice: the 4x4 pixels around it, enough to backtrack from it).
+  /// Stop once the triangle containing this point and the one-ring of its
+  /// vertices are accepted (on the lattice: the 4x4 pixels around it):
+  /// enough to backtrack from it.
   std::optional<cv::Point2d> target;
   /// Called with each accepted distance, in increasing order; returning
   /// true stops the march there (StopReason::Callback). For fronts that

@@ -11,6 +11,10 @@
 //
 //   catageo::PlannedPath p = catageo::planPath(free_mask, camera, start, goal);
 //   // p.pixels, p.length_m, p.min_clearance_m, p.speed ...
+//
+//   // Both planners of the paper's comparison on one mesh of the free space
+//   auto space = std::make_shared<catageo::FreeSpaceMesh>(free_mask, camera);
+//   catageo::PathPlanner riemannian(space), euclidean(space, {catageo::PathMetric::Euclidean});
 #pragma once
 
 #include <catageo/camera.hpp>
@@ -29,27 +33,38 @@ namespace catageo {
 
 /// The metric the planner measures clearance and path cost in.
 enum class PathMetric {
-  Sphere,    ///< the sphere metric Gs: radians of view angle (the paper's)
-  Floor,     ///< the floor metric Gf: metres on the floor (needs floor_height)
-  Euclidean  ///< pixels: the Euclidean FM2 the paper compares with
+  Riemannian,  ///< the floor metric when the calibration has floor_height, else the sphere metric
+  Sphere,      ///< the sphere metric Gs: radians of view angle (the paper's)
+  Floor,       ///< the floor metric Gf: metres on the floor (needs floor_height)
+  Euclidean    ///< pixels: the Euclidean FM2 the paper compares with
 };
 
 CATAGEO_EXPORT const char* toString(PathMetric metric);
 
 struct PlanningOptions {
-  PathMetric metric = PathMetric::Sphere;
+  PathMetric metric = PathMetric::Riemannian;
   /// F1_sat, in the metric's units (rad, m or px): beyond it the robot stops
   /// caring about obstacles. 0 = the largest F1, so that the speed grows all
   /// the way to the medial axis.
   double saturation = 0.0;
   /// w_min, the floor of the speed in (0, 1]: keeps narrow passages reachable.
   double min_speed = 0.05;
-  CdtOptions mesh{1.0, 4.0};  ///< the CGAL mesh of the free space
+  /// The CGAL mesh of the free space (when the planner meshes it itself).
+  CdtOptions mesh = defaultMeshOptions();
   /// Snap a start or goal outside the free space to the nearest free point
   /// (else it is a PlanningError).
   bool snap = false;
   double floor_radius = 10.0;  ///< largest floor radius of the floor metric [m]
   BacktrackOptions backtrack;
+
+  /// Boundaries within 1 px, edges of at most 6 px, lattice seeds.
+  static CdtOptions defaultMeshOptions() {
+    CdtOptions o;
+    o.simplify_tolerance = 1.0;
+    o.max_edge = 6.0;
+    o.lattice_seeds = true;
+    return o;
+  }
 };
 
 /// Why planning failed.
@@ -71,7 +86,7 @@ class CATAGEO_EXPORT PlanningError : public Error {
 
 /// A planned path and what it is worth.
 struct PlannedPath {
-  PathMetric metric = PathMetric::Sphere;
+  PathMetric metric = PathMetric::Riemannian;  ///< as planned in (Riemannian resolved)
   cv::Point2d start, goal;              ///< as used (after snapping)
   std::vector<cv::Point2d> pixels;      ///< start to goal
   std::vector<cv::Vec3d> sphere;        ///< unit rays of the path's points
@@ -79,7 +94,7 @@ struct PlannedPath {
   double length_px = 0.0, length_rad = 0.0;
   double length_m = std::numeric_limits<double>::quiet_NaN();
   std::vector<double> arc_length;       ///< normalised to [0, 1] along the path (pixels)
-  std::vector<double> clearance;        ///< F1 along the path, in the metric's units
+  std::vector<double> clearance;        ///< F1 along the path, in the metric's units (FreeSpaceMesh::clearanceAt)
   double min_clearance = 0.0, mean_clearance = 0.0;
   std::vector<double> clearance_m;      ///< floor-metric F1 along the path [m]; empty without floor
   double min_clearance_m = std::numeric_limits<double>::quiet_NaN();
@@ -87,6 +102,41 @@ struct PlannedPath {
   std::vector<double> speed;            ///< safe velocity profile W in [min_speed, 1]
   double saturation = 0.0;              ///< F1_sat used
   double seconds = 0.0;                 ///< F2, backtracking and evaluation
+};
+
+/// The free space of one frame as planners see it: its CGAL mesh and, per
+/// metric, the fast-marching set-up and the clearance F1 (the distance from
+/// the free space's boundary), each computed on first use. Planners in
+/// several metrics share one (the paper's Riemannian and Euclidean
+/// comparison). Safe to share between threads.
+class CATAGEO_EXPORT FreeSpaceMesh {
+ public:
+  /// free_mask: CV_8U, non-zero = free, the size of the camera's image (it
+  /// is intersected with the mirror domain). Throws PlanningError
+  /// (EmptyFreeSpace), DataError or SizeLimitError.
+  FreeSpaceMesh(cv::InputArray free_mask, const UnifiedCamera& camera,
+                const CdtOptions& mesh = PlanningOptions::defaultMeshOptions(), double floor_radius = 10.0);
+  ~FreeSpaceMesh();
+
+  const TriangleMesh& mesh() const;
+  const UnifiedCamera& camera() const;
+  double floorRadius() const;
+  bool hasFloor() const;
+  /// The metric Riemannian stands for with this camera.
+  PathMetric resolve(PathMetric metric) const;
+  /// F1 per vertex in `metric` (rad, m or px; 0 on the boundary).
+  const std::vector<double>& clearance(PathMetric metric) const;
+  /// A solver set up on the mesh in `metric` (copy it to solve).
+  const FastMarching& solver(PathMetric metric) const;
+  /// The clearance at p, exactly: the distance in `metric` from p to the
+  /// nearest point of the mesh's boundary (sampled every half pixel); NaN
+  /// where p has no point in the metric (beyond the floor's horizon).
+  double clearanceAt(const cv::Point2d& p, PathMetric metric) const;
+  double meshSeconds() const;
+
+ private:
+  struct Impl;
+  std::unique_ptr<Impl> impl_;
 };
 
 /// Fast Marching Square on one free space: the mesh, F1 and the speed are
@@ -97,17 +147,24 @@ class CATAGEO_EXPORT PathPlanner {
   /// intersected with the mirror domain). Throws PlanningError
   /// (EmptyFreeSpace) or DataError.
   PathPlanner(cv::InputArray free_mask, const UnifiedCamera& camera, const PlanningOptions& options = {});
+  /// On a mesh of the free space shared with other planners (options.mesh
+  /// unused).
+  explicit PathPlanner(std::shared_ptr<const FreeSpaceMesh> space, const PlanningOptions& options = {});
   ~PathPlanner();
   PathPlanner(PathPlanner&&) noexcept;
   PathPlanner& operator=(PathPlanner&&) noexcept;
 
   /// The safest path from start to goal; `potential` (optional) receives F2
-  /// as an image (CV_32F). Throws PlanningError. Safe to call from several
-  /// threads at once.
+  /// as an image (CV_32F; then F2 is computed everywhere, else only as far
+  /// as the start). Throws PlanningError. Safe to call from several threads
+  /// at once: each call has its own solver state.
   PlannedPath plan(const cv::Point2d& start, const cv::Point2d& goal,
                    cv::OutputArray potential = cv::noArray()) const;
 
   const TriangleMesh& mesh() const;
+  const std::shared_ptr<const FreeSpaceMesh>& space() const;
+  /// The metric planned in (Riemannian resolved to floor or sphere).
+  PathMetric metric() const;
   /// F1 as an image (CV_32F, metric units, NaN outside the free space).
   cv::Mat clearanceMap() const;
   /// The floor clearance in metres (CV_32F), empty without floor_height.

@@ -1,0 +1,131 @@
+// SPDX-License-Identifier: GPL-3.0-or-later
+//
+// Exact nearest-point queries in a fixed point set of 2 or 3 dimensions, on
+// a dense uniform grid searched in growing shells of cells. Sized for the
+// sets the library has (boundary samples of a free space: thousands of
+// points lying on a curve in the plane or on the unit sphere). Internal.
+#pragma once
+
+#include <algorithm>
+#include <array>
+#include <cmath>
+#include <limits>
+#include <vector>
+
+namespace catageo::detail {
+
+template <int D>
+class NearestPoints {
+ public:
+  using Point = std::array<double, D>;
+
+  NearestPoints() = default;
+  explicit NearestPoints(std::vector<Point> points) : points_(std::move(points)) {
+    if (points_.empty()) return;
+    lo_ = hi_ = points_[0];
+    for (const Point& p : points_)
+      for (int k = 0; k < D; ++k) {
+        lo_[k] = std::min(lo_[k], p[k]);
+        hi_[k] = std::max(hi_[k], p[k]);
+      }
+    // About one point per cell of the point set's two widest extents (the
+    // points lie on curves or a surface, not in a volume).
+    std::array<double, D> ext;
+    for (int k = 0; k < D; ++k) ext[k] = hi_[k] - lo_[k];
+    std::sort(ext.begin(), ext.end());
+    const double area = std::max(ext[D - 1] * (D > 1 ? std::max(ext[D - 2], ext[D - 1] * 1e-3) : 1.0), 1e-12);
+    cell_ = std::max(std::sqrt(area / static_cast<double>(points_.size())), 1e-9);
+    size_t cells = 1;
+    for (int k = 0; k < D; ++k) {
+      dims_[k] = std::max(1, static_cast<int>(std::ceil((hi_[k] - lo_[k]) / cell_)) + 1);
+      cells *= static_cast<size_t>(dims_[k]);
+    }
+    // Counting sort of the points into their cells.
+    offset_.assign(cells + 1, 0);
+    std::vector<size_t> of(points_.size());
+    for (size_t i = 0; i < points_.size(); ++i) {
+      of[i] = cellIndex(cellOf(points_[i]));
+      ++offset_[of[i] + 1];
+    }
+    for (size_t c = 0; c < cells; ++c) offset_[c + 1] += offset_[c];
+    order_.resize(points_.size());
+    std::vector<size_t> fill(offset_.begin(), offset_.end() - 1);
+    for (size_t i = 0; i < points_.size(); ++i) order_[fill[of[i]]++] = static_cast<int>(i);
+  }
+
+  bool empty() const { return points_.empty(); }
+  size_t size() const { return points_.size(); }
+
+  /// The squared Euclidean distance from q to the nearest point (+inf when
+  /// the set is empty), and its index in `nearest` when given.
+  double nearestSquared(const Point& q, int* nearest = nullptr) const {
+    double best = std::numeric_limits<double>::infinity();
+    if (points_.empty()) return best;
+    std::array<int, D> c;
+    for (int k = 0; k < D; ++k) c[k] = static_cast<int>(std::floor((q[k] - lo_[k]) / cell_));
+    // Shells of Chebyshev radius r around q's cell; points beyond shell r
+    // are at least r cells away.
+    int reach = 0;
+    for (int k = 0; k < D; ++k) reach = std::max({reach, std::abs(c[k]) + 1, std::abs(c[k] - dims_[k]) + 1});
+    for (int r = 0; r <= reach; ++r) {
+      visitShell(c, r, [&](size_t cell) {
+        for (size_t i = offset_[cell]; i < offset_[cell + 1]; ++i) {
+          const Point& p = points_[order_[i]];
+          double s = 0.0;
+          for (int k = 0; k < D; ++k) s += (p[k] - q[k]) * (p[k] - q[k]);
+          if (s < best) {
+            best = s;
+            if (nearest) *nearest = order_[i];
+          }
+        }
+      });
+      const double bound = r * cell_;
+      if (best <= bound * bound) break;
+    }
+    return best;
+  }
+
+ private:
+  std::array<int, D> cellOf(const Point& p) const {
+    std::array<int, D> c;
+    for (int k = 0; k < D; ++k) c[k] = std::clamp(static_cast<int>(std::floor((p[k] - lo_[k]) / cell_)), 0, dims_[k] - 1);
+    return c;
+  }
+  size_t cellIndex(const std::array<int, D>& c) const {
+    size_t i = 0;
+    for (int k = D - 1; k >= 0; --k) i = i * static_cast<size_t>(dims_[k]) + static_cast<size_t>(c[k]);
+    return i;
+  }
+  // Calls f(cell) for the cells of the grid at Chebyshev distance exactly r
+  // from c (which may lie outside the grid).
+  template <class F>
+  void visitShell(const std::array<int, D>& c, int r, F&& f) const {
+    std::array<int, D> lo, hi, i;
+    for (int k = 0; k < D; ++k) {
+      lo[k] = std::max(c[k] - r, 0);
+      hi[k] = std::min(c[k] + r, dims_[k] - 1);
+      if (lo[k] > hi[k]) return;
+    }
+    i = lo;
+    for (;;) {
+      bool on_shell = false;
+      for (int k = 0; k < D; ++k) on_shell = on_shell || std::abs(i[k] - c[k]) == r;
+      if (on_shell) f(cellIndex(i));
+      int k = 0;
+      for (; k < D; ++k) {
+        if (++i[k] <= hi[k]) break;
+        i[k] = lo[k];
+      }
+      if (k == D) return;
+    }
+  }
+
+  std::vector<Point> points_;
+  Point lo_{}, hi_{};
+  double cell_ = 1.0;
+  std::array<int, D> dims_{};
+  std::vector<size_t> offset_;
+  std::vector<int> order_;
+};
+
+}  // namespace catageo::detail
