@@ -64,6 +64,44 @@ TEST(FreeSpace, ThresholdIsTheHistogramValley) {
   EXPECT_LT(t, 0.5);
 }
 
+TEST(FreeSpace, WithoutAValleyTheThresholdIsOtsusAndSaysSo) {
+  // A ramp of distances with no valley, then a gap: Otsu splits at the gap.
+  cv::Mat D(100, 100, CV_32F);
+  for (int y = 0; y < 100; ++y)
+    for (int x = 0; x < 100; ++x) D.at<float>(y, x) = x < 60 ? 0.01f * (x % 30) : 2.0f + 0.005f * (x - 60);
+  const ThresholdChoice valley = chooseThreshold(D, 3.0);
+  EXPECT_EQ(valley.method, ThresholdMethod::Valley);  // the gap is a valley
+  // Uniform distances: no valley anywhere.
+  for (int y = 0; y < 100; ++y)
+    for (int x = 0; x < 100; ++x) D.at<float>(y, x) = 0.0003f * (y * 100 + x);
+  const ThresholdChoice flat = chooseThreshold(D, 3.0);
+  EXPECT_EQ(flat.method, ThresholdMethod::Otsu);
+  EXPECT_NEAR(flat.threshold, 1.5, 0.05);  // Otsu halves a uniform distribution
+  EXPECT_GT(flat.confidence, 0.7);         // 3/4 of a uniform's variance lies between its halves
+  EXPECT_LT(flat.confidence, 0.8);
+}
+
+TEST(FreeSpace, TheFrontStopsAtTheThresholdWithoutChangingTheMask) {
+  const std::string base = kScenes + "obstacles_indoor_parabolic";
+  const UnifiedCamera cam = readCalibration(base + ".yaml");
+  const cv::Mat image = cv::imread(base + ".png");
+  FreeSpaceExtractor extractor(cam);
+  const FreeSpace automatic = extractor.extract(image);
+  EXPECT_EQ(automatic.threshold_method, ThresholdMethod::Valley);
+  EXPECT_GT(automatic.confidence, 0.5);
+  EXPECT_TRUE(automatic.warnings.empty());
+  // Dc was computed only a little beyond the threshold...
+  double reached = 0.0;
+  cv::minMaxLoc(automatic.distance, nullptr, &reached, nullptr, nullptr, cam.domainMask());
+  EXPECT_LT(reached, automatic.threshold + 0.1);
+  // ... and the threshold and mask are those of the full histogram.
+  FreeSpaceOptions full;
+  full.threshold = automatic.threshold;
+  EXPECT_EQ(cv::countNonZero(extractFreeSpace(image, cam, full).mask != automatic.mask), 0);
+  // The extractor gives the same again on a second frame.
+  EXPECT_EQ(cv::countNonZero(extractor.extract(image).mask != automatic.mask), 0);
+}
+
 TEST(FreeSpace, ImageOfTheWrongSizeIsADataError) {
   const UnifiedCamera cam = readCalibration(kScenes + "corridor_indoor_hyperbolic.yaml");
   EXPECT_THROW(extractFreeSpace(cv::Mat(100, 100, CV_8UC3, cv::Scalar(0)), cam), DataError);

@@ -251,7 +251,7 @@ using detail::isSpd;
 // --- GridMetric ------------------------------------------------------------
 
 GridMetric::GridMetric() = default;
-GridMetric::GridMetric(std::shared_ptr<const GridMetricData> d) : d_(std::move(d)) {}
+GridMetric::GridMetric(std::shared_ptr<GridMetricData> d) : d_(std::move(d)) {}
 
 namespace {
 
@@ -288,13 +288,16 @@ GridMetric::GridMetric(const MetricField& metric, cv::Size size, cv::InputArray 
   d_ = std::move(d);
 }
 
-GridMetric GridMetric::fromSamples(cv::InputArray tensorsIn, cv::InputArray domainIn) {
+namespace {
+
+// Fills d from samples (g11, g12, g22) per pixel, restricted to domain.
+void fillFromSamples(GridMetricData& d, cv::InputArray tensorsIn, cv::InputArray domainIn) {
   const cv::Mat t = tensorsIn.getMat();
   if (t.empty() || t.channels() != 3 || (t.depth() != CV_32F && t.depth() != CV_64F))
     throw InvalidArgument("grid metric: expected a non-empty CV_32FC3 or CV_64FC3 image");
   const cv::Mat domain = checkedDomain(domainIn, t.size(), "grid metric");
-  auto d = std::make_shared<GridMetricData>();
-  d->allocate(t.size());
+  d.allocate(t.size());
+  d.field.reset();
   for (int y = 0; y < t.rows; ++y) {
     const uint8_t* dom = domain.empty() ? nullptr : domain.ptr<uint8_t>(y);
     const float* tf = t.depth() == CV_32F ? t.ptr<float>(y) : nullptr;
@@ -304,15 +307,22 @@ GridMetric GridMetric::fromSamples(cv::InputArray tensorsIn, cv::InputArray doma
       const double g11 = tf ? tf[3 * x] : td[3 * x], g12 = tf ? tf[3 * x + 1] : td[3 * x + 1],
                    g22 = tf ? tf[3 * x + 2] : td[3 * x + 2];
       if (!isSpd(g11, g12, g22)) continue;
-      const int i = d->index(x, y);
-      d->g[3 * i] = static_cast<float>(g11);
-      d->g[3 * i + 1] = static_cast<float>(g12);
-      d->g[3 * i + 2] = static_cast<float>(g22);
+      const int i = d.index(x, y);
+      d.g[3 * i] = static_cast<float>(g11);
+      d.g[3 * i + 1] = static_cast<float>(g12);
+      d.g[3 * i + 2] = static_cast<float>(g22);
       // float rounding may break positive definiteness of a near-singular G
-      d->defined[i] = isSpd(d->g[3 * i], d->g[3 * i + 1], d->g[3 * i + 2]) ? 1 : 0;
+      d.defined[i] = isSpd(d.g[3 * i], d.g[3 * i + 1], d.g[3 * i + 2]) ? 1 : 0;
     }
   }
-  d->deriveStencils();
+  d.deriveStencils();
+}
+
+}  // namespace
+
+GridMetric GridMetric::fromSamples(cv::InputArray tensorsIn, cv::InputArray domainIn) {
+  auto d = std::make_shared<GridMetricData>();
+  fillFromSamples(*d, tensorsIn, domainIn);
   return GridMetric(std::move(d));
 }
 
@@ -378,6 +388,19 @@ void GridFastMarching::setMetric(const GridMetric& metric) {
   }
   d.resetMarchable();
   clearSources();
+}
+
+void GridFastMarching::setMetricSamples(cv::InputArray tensors, cv::InputArray domain) {
+  GridFastMarchingData& d = *d_;
+  const cv::Mat t = tensors.getMat();
+  if (d.metric.d_.use_count() == 1 && t.size() == d.metric.size()) {
+    fillFromSamples(*d.metric.d_, tensors, domain);  // nobody else sees it: rewrite it
+    d.scaled_dirty = true;
+    d.resetMarchable();
+    clearSources();
+  } else {
+    setMetric(GridMetric::fromSamples(tensors, domain));
+  }
 }
 
 void GridFastMarching::setSpeed(cv::InputArray speedIn) {

@@ -195,8 +195,8 @@ class CATAGEO_EXPORT GridMetric {
 
  private:
   friend class GridFastMarching;
-  explicit GridMetric(std::shared_ptr<const detail::GridMetricData> d);
-  std::shared_ptr<const detail::GridMetricData> d_;
+  explicit GridMetric(std::shared_ptr<detail::GridMetricData> d);
+  std::shared_ptr<detail::GridMetricData> d_;  // shared, never changed once shared
 };
 
 /// Kimmel–Sethian fast marching on the pixel lattice: the same scheme as
@@ -221,6 +221,10 @@ class CATAGEO_EXPORT GridFastMarching {
   /// Marches in another metric from now on (buffers are reused when the
   /// size is the same). Removes the sources.
   void setMetric(const GridMetric& metric);
+  /// Marches in GridMetric::fromSamples(tensors, domain) from now on,
+  /// rewriting the current metric's buffers in place when this solver is
+  /// its only user: a new metric per frame without allocating.
+  void setMetricSamples(cv::InputArray tensors, cv::InputArray domain = cv::noArray());
   /// A speed W per pixel (CV_32F or CV_64F, > 0 where used): the next
   /// solves march in G / W^2, the cost of a step divided by the speed.
   /// Empty = 1 everywhere.
