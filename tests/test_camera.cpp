@@ -6,6 +6,7 @@
 #include "test_cameras.hpp"
 
 #include <catageo/camera.hpp>
+#include <catageo/metric.hpp>
 #include <catageo/error.hpp>
 
 #include <gtest/gtest.h>
@@ -291,4 +292,43 @@ TEST(Floor, FloorPointIsOnTheFloorAndOnTheRay) {
   CameraParameters p = catageo::test::baseParameters(1.0);
   p.floor_height = 0.0;
   EXPECT_THROW(FloorPlane::of(UnifiedCamera(p)), InvalidArgument);
+}
+
+TEST(RobotFrame, AxesFollowTheImageAndTheFloor) {
+  // The bundled hyperbolic camera: the top of the image is x (forward), its
+  // left y, z up; the foot of the viewpoint is the origin.
+  CameraParameters p = catageo::test::baseParameters(15.0 / 17.0);
+  p.floor_height = 0.7;
+  const UnifiedCamera cam(p);
+  const FloorPlane floor = FloorPlane::of(cam, 10.0);
+  cv::Vec2d xy, u;
+  ASSERT_TRUE(pixelToRobot(cam, floor, {p.cx, p.cy - 100.0}, xy));  // straight up in the image
+  EXPECT_GT(xy[0], 0.1);
+  EXPECT_NEAR(xy[1], 0.0, 1e-12);
+  ASSERT_TRUE(pixelToRobot(cam, floor, {p.cx - 100.0, p.cy}, xy));  // to the left
+  EXPECT_NEAR(xy[0], 0.0, 1e-12);
+  EXPECT_GT(xy[1], 0.1);
+  // Round trip and distances: a rigid transform of the floor points.
+  const RobotFrame f = RobotFrame::of(cam, floor);
+  EXPECT_NEAR(cv::determinant(f.robot_R_sphere), 1.0, 1e-12);
+  EXPECT_NEAR(cv::norm(f.toRobot(f.origin)), 0.0, 1e-12);
+  EXPECT_NEAR(f.toRobot(cv::Vec3d(0, 0, 0))[2], 0.7, 1e-12);  // the viewpoint is h above the origin
+  for (const cv::Vec2d q : {cv::Vec2d(1.0, 0.5), cv::Vec2d(-2.0, 1.5), cv::Vec2d(0.3, -3.0)}) {
+    ASSERT_TRUE(robotToPixel(cam, floor, q, u));
+    ASSERT_TRUE(pixelToRobot(cam, floor, u, xy));
+    EXPECT_NEAR(cv::norm(xy - q), 0.0, 1e-9) << q;
+  }
+  cv::Vec2d u1, u2;
+  ASSERT_TRUE(robotToPixel(cam, floor, {1.0, 0.5}, u1));
+  ASSERT_TRUE(robotToPixel(cam, floor, {-2.0, 1.5}, u2));
+  EXPECT_NEAR(floorDistance(cam, floor, {u1[0], u1[1]}, {u2[0], u2[1]}), std::hypot(3.0, 1.0), 1e-9);
+  // forward_angle turns forward counter-clockwise as the image is seen: 90
+  // degrees make the image's left the robot's forward.
+  p.forward_angle = 90.0;
+  const UnifiedCamera turned(p);
+  ASSERT_TRUE(pixelToRobot(turned, floor, {p.cx - 100.0, p.cy}, xy));
+  EXPECT_GT(xy[0], 0.1);
+  EXPECT_NEAR(xy[1], 0.0, 1e-9);
+  p.forward_angle = 1e9;
+  EXPECT_THROW(UnifiedCamera{p}, InvalidArgument);
 }

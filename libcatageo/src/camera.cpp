@@ -82,6 +82,8 @@ UnifiedCamera::UnifiedCamera(const CameraParameters& p) : p_(p) {
               num(p.rim_radius) + ")");
   require(finite(p.floor_height) && p.floor_height >= 0.0,
           "floor_height must be >= 0 (got " + num(p.floor_height) + ")");
+  require(finite(p.forward_angle) && std::abs(p.forward_angle) <= 360.0,
+          "forward_angle must be in [-360, 360] degrees (got " + num(p.forward_angle) + ")");
 }
 
 UnifiedCamera UnifiedCamera::fromMirror(const MirrorGeometry& mirror, double lens_scale,
@@ -356,6 +358,37 @@ bool floorPoint(const UnifiedCamera& camera, const FloorPlane& floor, const cv::
     *dX_du = dX_ds * ds_du;
   }
   return true;
+}
+
+RobotFrame RobotFrame::of(const UnifiedCamera& camera, const FloorPlane& floor) {
+  const cv::Vec3d n = floor.normal * (1.0 / cv::norm(floor.normal));
+  const cv::Vec3d z = -n;
+  // The image's up direction (-y of the sphere frame) laid onto the floor.
+  cv::Vec3d up(0.0, -1.0, 0.0);
+  up -= n * n.dot(up);
+  if (cv::norm(up) < 1e-9) up = cv::Vec3d(-1.0, 0.0, 0.0) - n * n.dot(cv::Vec3d(-1.0, 0.0, 0.0));
+  const cv::Vec3d x0 = up * (1.0 / cv::norm(up));
+  const cv::Vec3d y0 = z.cross(x0);
+  const double a = camera.parameters().forward_angle * CV_PI / 180.0;
+  const cv::Vec3d x = x0 * std::cos(a) + y0 * std::sin(a), y = y0 * std::cos(a) - x0 * std::sin(a);
+  RobotFrame f;
+  f.robot_R_sphere = cv::Matx33d(x[0], x[1], x[2], y[0], y[1], y[2], z[0], z[1], z[2]);
+  f.origin = n * floor.height;
+  return f;
+}
+
+bool pixelToRobot(const UnifiedCamera& camera, const FloorPlane& floor, const cv::Vec2d& u, cv::Vec2d& xy) {
+  cv::Vec3d X;
+  if (!floorPoint(camera, floor, u, X)) return false;
+  const cv::Vec3d r = RobotFrame::of(camera, floor).toRobot(X);
+  xy = cv::Vec2d(r[0], r[1]);
+  return true;
+}
+
+bool robotToPixel(const UnifiedCamera& camera, const FloorPlane& floor, const cv::Vec2d& xy, cv::Vec2d& u) {
+  const cv::Vec3d X = RobotFrame::of(camera, floor).toSphere(cv::Vec3d(xy[0], xy[1], 0.0));
+  if (!(floor.normal.dot(X) > 0.0)) return false;
+  return camera.project(X, u);
 }
 
 }  // namespace catageo

@@ -58,6 +58,9 @@ struct CameraParameters {
   double blind_radius = 0.0;  ///< central blind spot, px about (cx, cy); 0 = none
   double rim_radius = 0.0;    ///< mirror rim, px about (cx, cy); 0 = the whole image
   double floor_height = 0.0;  ///< viewpoint above the floor plane z = h [m]; 0 = unknown
+  /// The robot's forward (the robot frame's x), in degrees counter-clockwise
+  /// from the top of the image as it is displayed; 0 = the top of the image.
+  double forward_angle = 0.0;
 };
 
 /// A calibrated central catadioptric camera. Immutable and cheap to copy;
@@ -157,5 +160,32 @@ struct CATAGEO_EXPORT FloorPlane {
 CATAGEO_EXPORT bool floorPoint(const UnifiedCamera& camera, const FloorPlane& floor,
                                const cv::Vec2d& u, cv::Vec3d& X,
                                cv::Matx32d* dX_du = nullptr);
+
+/// The robot frame, in which every floor output is given (docs/planning.md):
+/// origin on the floor below the viewpoint, z up (against the floor's
+/// normal), x forward (toward the top of the image, turned by the
+/// calibration's forward_angle), y to the robot's left (toward the image's
+/// left); metres. The image shows the floor as seen from above, not
+/// mirrored. A rigid transform of the sphere frame:
+///   X_robot = robot_R_sphere (X_sphere - origin).
+struct CATAGEO_EXPORT RobotFrame {
+  cv::Matx33d robot_R_sphere = cv::Matx33d::eye();  ///< rows: the robot's axes in the sphere frame
+  cv::Vec3d origin{0.0, 0.0, 0.0};                 ///< the foot of the viewpoint, sphere frame [m]
+
+  /// The robot frame of a camera over its floor.
+  static RobotFrame of(const UnifiedCamera& camera, const FloorPlane& floor);
+  cv::Vec3d toRobot(const cv::Vec3d& X_sphere) const { return robot_R_sphere * (X_sphere - origin); }
+  cv::Vec3d toSphere(const cv::Vec3d& X_robot) const { return robot_R_sphere.t() * X_robot + origin; }
+};
+
+/// The floor point (x, y) of the robot frame [m] seen at pixel u; false
+/// where floorPoint() is.
+CATAGEO_EXPORT bool pixelToRobot(const UnifiedCamera& camera, const FloorPlane& floor, const cv::Vec2d& u,
+                                 cv::Vec2d& xy);
+
+/// The pixel where floor point (x, y) of the robot frame is seen; false
+/// where the camera does not see it (beyond the horizon or behind).
+CATAGEO_EXPORT bool robotToPixel(const UnifiedCamera& camera, const FloorPlane& floor, const cv::Vec2d& xy,
+                                 cv::Vec2d& u);
 
 }  // namespace catageo
