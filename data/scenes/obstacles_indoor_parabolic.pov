@@ -2,8 +2,7 @@
 #version 3.7;
 global_settings { assumed_gamma 1.0 ambient_light rgb 1 max_trace_level 8 }
 
-#declare Mirror = quadric {
-  <20, 0, 20>, <0, 0, 0>, <0, -1, 0>, -0.0125
+#declare Mirror = poly { 2, <20, 0, 0, 0, 0, 0, -1, 20, 0, -0.0125>
   clipped_by { cylinder { <0, -0.012501, 0>, <0, 0.003745, 0>, 0.0285 } }
   pigment { rgb 0 } finish { ambient 0 diffuse 0 specular 0 reflection { 1 } }
 }

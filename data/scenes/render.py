@@ -23,7 +23,9 @@ camera looks up (+y) with `right x*W up -z*H`, so image columns follow +x and
 rows follow +z; the sphere frame is (x, z, -y) of POV-Ray's.
 
 Usage: python3 data/scenes/render.py [--only NAME] [--no-render]
-Needs POV-Ray 3.7 (Debian package povray) to render.
+Needs POV-Ray 3.7 (Debian package povray) to render; renders are
+single-threaded. POV-Ray stamps its PNGs with the render date, so a
+re-render repeats the pixels, not the files' bytes.
 """
 import argparse
 import json
@@ -39,6 +41,22 @@ FLOOR = 0.70                            # viewpoint height above the floor [m]
 BODY_RADIUS, BODY_TOP = 0.06, -0.12     # the robot's mast, seen as the blind spot
 
 # --- mirrors ---------------------------------------------------------------
+
+def conic(form, xx, yy, zz, y, k, wrap=False):
+    """The surface xx x^2 + yy y^2 + zz z^2 + y y + k = 0 as POV-Ray text (an
+    open brace, for the clipped_by and material that follow): a quadric (a
+    line break after the cross terms when wrap) or a poly. POV-Ray 3.7 bounds
+    a clipped paraboloid quadric by a box too small for it (the parabolic
+    mirror below showed only a square of +-209 px of its 285 px circle); a
+    poly is bounded by its clipping cylinder. The hyperbolic mirror stays a
+    quadric: as a poly its labels are the same but a few antialiased pixels
+    of the colour render change."""
+    if form == "quadric":
+        return (f"quadric {{\n  <{xx:.10g}, {yy:.10g}, {zz:.10g}>, <0, 0, 0>,{chr(10) + ' ' if wrap else ''} "
+                f"<0, {y:.10g}, 0>, {k:.10g}")
+    # poly order 2: x^2, xy, xz, x, y^2, yz, y, z^2, z, 1
+    return f"poly {{ 2, <{xx:.10g}, 0, 0, 0, {yy:.10g}, 0, {y:.10g}, {zz:.10g}, 0, {k:.10g}>"
+
 
 def hyperbolic_mirror():
     d, latus = 0.10, 0.32 / 3.0
@@ -64,9 +82,7 @@ def hyperbolic_mirror():
             lo = s
     y_rim, r_rim = -d + hi, hi * t
     pov = f"""
-#declare Mirror = quadric {{
-  <{-1 / b**2:.10g}, {1 / a**2:.10g}, {-1 / b**2:.10g}>, <0, 0, 0>,
-  <0, {2 * c / a**2:.10g}, 0>, {c**2 / a**2 - 1:.10g}
+#declare Mirror = {conic("quadric", -1 / b**2, 1 / a**2, -1 / b**2, 2 * c / a**2, c**2 / a**2 - 1, wrap=True)}
   clipped_by {{ cylinder {{ <0, {-c:.10g}, 0>, <0, {y_rim:.10g}, 0>, {r_rim:.10g} }} }}
   pigment {{ rgb 0 }} finish {{ ambient 0 diffuse 0 specular 0 reflection {{ 1 }} }}
 }}
@@ -86,8 +102,7 @@ def parabolic_mirror():
     r_rim = rim_px / s
     y_rim = r_rim**2 / (4 * p) - p
     pov = f"""
-#declare Mirror = quadric {{
-  <{1 / (4 * p):.10g}, 0, {1 / (4 * p):.10g}>, <0, 0, 0>, <0, -1, 0>, {-p:.10g}
+#declare Mirror = {conic("poly", 1 / (4 * p), 0, 1 / (4 * p), -1, -p)}
   clipped_by {{ cylinder {{ <0, {-p - 1e-6:.10g}, 0>, <0, {y_rim:.10g}, 0>, {r_rim:.10g} }} }}
   pigment {{ rgb 0 }} finish {{ ambient 0 diffuse 0 specular 0 reflection {{ 1 }} }}
 }}
@@ -260,9 +275,9 @@ floor_height: {FLOOR}
 
 
 def render(pov, png, antialias):
-    # -MB: POV-Ray 3.7's automatic bounding misses the clipped quadric mirror
-    # seen by the orthographic camera.
-    args = ["povray", f"+I{pov}", f"+O{png}", f"+W{W}", f"+H{H}", "+FN", "-D", "-V", "+Q9", "-MB"]
+    # -MB: POV-Ray 3.7's automatic bounding changes pixels of the clipped
+    # mirror seen by the orthographic camera. +WT1: one render thread.
+    args = ["povray", f"+I{pov}", f"+O{png}", f"+W{W}", f"+H{H}", "+FN", "-D", "-V", "+Q9", "-MB", "+WT1"]
     args += ["+A0.1", "+AM2", "+R3"] if antialias else ["-A"]
     subprocess.run(args, check=True, cwd=HERE, stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL)
 

@@ -62,20 +62,6 @@ import render as samples  # noqa: E402  (render.py: the four bundled samples)
 # --- mirrors ---------------------------------------------------------------
 
 
-def conic(form, xx, yy, zz, y, k, wrap):
-    """The surface xx x^2 + yy y^2 + zz z^2 + y y + k = 0 as POV-Ray text (an
-    open brace): render.py's quadric (its line break after the cross terms
-    when wrap), or the same polynomial as a poly. POV-Ray 3.7 bounds the
-    clipped paraboloid quadric by a box of the wrong size (the bundled
-    parabolic samples show a square of +-209 px in their mirror circle); a
-    poly is bounded by its clipping cylinder instead."""
-    if form == "quadric":
-        return (f"quadric {{\n  <{xx:.10g}, {yy:.10g}, {zz:.10g}>, <0, 0, 0>,{chr(10) + ' ' if wrap else ''} "
-                f"<0, {y:.10g}, 0>, {k:.10g}")
-    # poly order 2: x^2, xy, xz, x, y^2, yz, y, z^2, z, 1
-    return f"poly {{ 2, <{xx:.10g}, 0, 0, 0, {yy:.10g}, 0, {y:.10g}, {zz:.10g}, 0, {k:.10g}>"
-
-
 def hyperbolic(d, latus, f, rim_px):
     """A hyperboloid with focal distance d and latus rectum 4p = latus [m],
     seen by a pinhole of focal length f [px] at its outer focus F2 = (0, -d, 0);
@@ -99,7 +85,7 @@ def hyperbolic(d, latus, f, rim_px):
     y_rim, r_rim = u - d, u * t
 
     def pov(W, H, form="poly"):
-        surface = conic(form, -1 / b**2, 1 / a**2, -1 / b**2, 2 * c / a**2, c**2 / a**2 - 1, True)
+        surface = samples.conic(form, -1 / b**2, 1 / a**2, -1 / b**2, 2 * c / a**2, c**2 / a**2 - 1, wrap=True)
         return f"""
 #declare Mirror = {surface}
   clipped_by {{ cylinder {{ <0, {-c:.10g}, 0>, <0, {y_rim:.10g}, 0>, {r_rim:.10g} }} }}
@@ -128,7 +114,7 @@ def parabolic(latus, s, rim_px):
     y_rim = r_rim**2 / (4 * p) - p
 
     def pov(W, H, form="poly"):
-        surface = conic(form, 1 / (4 * p), 0, 1 / (4 * p), -1, -p, False)
+        surface = samples.conic(form, 1 / (4 * p), 0, 1 / (4 * p), -1, -p)
         return f"""
 #declare Mirror = {surface}
   clipped_by {{ cylinder {{ <0, {-p - 1e-6:.10g}, 0>, <0, {y_rim:.10g}, 0>, {r_rim:.10g} }} }}
@@ -150,10 +136,11 @@ P_SAMPLE = dict(latus=0.05, s=10000.0, rim_px=285.0)
 
 
 def check_mirrors_match_samples():
-    """The generalised mirrors reproduce render.py's exactly."""
+    """The generalised mirrors reproduce render.py's exactly (render.py keeps
+    its hyperbolic mirror a quadric, see render.conic)."""
     h, p = hyperbolic(**H_SAMPLE), parabolic(**P_SAMPLE)
-    for mine, theirs in ((h, samples.hyperbolic_mirror()), (p, samples.parabolic_mirror())):
-        if mine["pov"](samples.W, samples.H, "quadric") != theirs["pov"] or mine["gamma"] != theirs["gamma"] \
+    for mine, form, theirs in ((h, "quadric", samples.hyperbolic_mirror()), (p, "poly", samples.parabolic_mirror())):
+        if mine["pov"](samples.W, samples.H, form) != theirs["pov"] or mine["gamma"] != theirs["gamma"] \
                 or mine["xi"] != theirs["xi"]:
             raise SystemExit(f"render_sets.py: the {mine['kind']} mirror no longer matches render.py's")
 
