@@ -9,6 +9,7 @@ add_library(catageo SHARED
   src/eikonal.cpp
   src/eikonal_grid.cpp
   src/freespace.cpp
+  src/freespace_cues.cpp
   src/planning.cpp
   src/views.cpp
   src/io.cpp

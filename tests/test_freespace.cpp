@@ -85,7 +85,9 @@ TEST(FreeSpace, TheFrontStopsAtTheThresholdWithoutChangingTheMask) {
   const std::string base = kScenes + "obstacles_indoor_parabolic";
   const UnifiedCamera cam = readCalibration(base + ".yaml");
   const cv::Mat image = cv::imread(base + ".png");
-  FreeSpaceExtractor extractor(cam);
+  FreeSpaceOptions paper;
+  paper.colour_metric = ColourMetric::Paper;  // a single front and its threshold
+  FreeSpaceExtractor extractor(cam, paper);
   const FreeSpace automatic = extractor.extract(image);
   EXPECT_EQ(automatic.threshold_method, ThresholdMethod::Valley);
   EXPECT_GT(automatic.confidence, 0.5);
@@ -95,7 +97,7 @@ TEST(FreeSpace, TheFrontStopsAtTheThresholdWithoutChangingTheMask) {
   cv::minMaxLoc(automatic.distance, nullptr, &reached, nullptr, nullptr, cam.domainMask());
   EXPECT_LT(reached, automatic.threshold + 0.1);
   // ... and the threshold and mask are those of the full histogram.
-  FreeSpaceOptions full;
+  FreeSpaceOptions full = paper;
   full.threshold = automatic.threshold;
   EXPECT_EQ(cv::countNonZero(extractFreeSpace(image, cam, full).mask != automatic.mask), 0);
   // The extractor gives the same again on a second frame.
@@ -106,4 +108,109 @@ TEST(FreeSpace, ImageOfTheWrongSizeIsADataError) {
   const UnifiedCamera cam = readCalibration(kScenes + "corridor_indoor_hyperbolic.yaml");
   EXPECT_THROW(extractFreeSpace(cv::Mat(100, 100, CV_8UC3, cv::Scalar(0)), cam), DataError);
   EXPECT_THROW(extractFreeSpace(cv::Mat(), cam), DataError);
+}
+
+namespace {
+
+struct Scored {
+  double iou, precision;
+};
+
+// A scene of data/scenes/sets.json (NAME under its set's folder), with its
+// body mask when it has one.
+Scored scoreScene(const std::string& folder, const std::string& name, const FreeSpaceOptions& o,
+                  FreeSpace* result = nullptr) {
+  const std::string base = kScenes + folder + name;
+  UnifiedCamera cam = readCalibration(base + ".yaml");
+  const cv::Mat body = cv::imread(base + "_body.png", cv::IMREAD_GRAYSCALE);
+  if (!body.empty()) {
+    CameraParameters p = cam.parameters();
+    p.body_mask = body;
+    cam = UnifiedCamera(p);
+  }
+  cv::Mat image = cv::imread(base + ".png", cv::IMREAD_UNCHANGED);
+  if (image.empty()) image = cv::imread(base + ".jpg", cv::IMREAD_UNCHANGED);
+  const cv::Mat label = cv::imread(base + "_label.png", cv::IMREAD_GRAYSCALE) > 127;
+  EXPECT_FALSE(image.empty()) << base;
+  const FreeSpace fs = extractFreeSpace(image, cam, o);
+  if (result) *result = fs;
+  const cv::Mat domain = cam.domainMask();
+  const double inter = cv::countNonZero(fs.mask & label & domain);
+  return {inter / std::max(1, cv::countNonZero((fs.mask | label) & domain)),
+          inter / std::max(1, cv::countNonZero(fs.mask & domain))};
+}
+
+const std::vector<std::string> kTuning = {"office_doorway_tiles", "street_sun_parabolic", "rover_workshop_planks",
+                                          "lobby_glossy_grey", "corridor_crop_carpet", "park_path_sun",
+                                          "tabletop_mat_body"};
+const std::vector<std::string> kEvaluation = {"apartment_doorway_parabolic", "parking_sun_hyperbolic",
+                                              "vehicle_body_road", "hotel_corridor_crop",
+                                              "garden_deck_parabolic", "factory_agv_body", "tabletop_felt_grey"};
+
+}  // namespace
+
+TEST(FreeSpace, TheBodyIsNeverFreeAndTheFloorGoesOnBeneathIt) {
+  // The rover's bumper frame encloses floor that joins the rest only
+  // through the body: the front must pass under it.
+  FreeSpace fs;
+  const Scored s = scoreScene("tuning/", "rover_workshop_planks", {}, &fs);
+  const cv::Mat body = cv::imread(kScenes + "tuning/rover_workshop_planks_body.png", cv::IMREAD_GRAYSCALE);
+  const cv::Mat label = cv::imread(kScenes + "tuning/rover_workshop_planks_label.png", cv::IMREAD_GRAYSCALE) > 127;
+  EXPECT_EQ(cv::countNonZero(fs.mask & (body != 0)), 0);
+  // The floor inside the frame: label components that do not touch the
+  // largest one except through the body.
+  cv::Mat labels;
+  const int n = cv::connectedComponents(label, labels, 8, CV_32S);
+  std::vector<int> area(n, 0);
+  for (int y = 0; y < labels.rows; ++y)
+    for (int x = 0; x < labels.cols; ++x) ++area[labels.at<int>(y, x)];
+  const int main_part = static_cast<int>(std::max_element(area.begin() + 1, area.end()) - area.begin());
+  const cv::Mat enclosed = (labels != main_part) & label;
+  ASSERT_GT(cv::countNonZero(enclosed), 200);
+  EXPECT_GT(cv::countNonZero(fs.mask & enclosed), 0.5 * cv::countNonZero(enclosed));
+  EXPECT_GT(s.iou, 0.75);
+}
+
+TEST(FreeSpace, TheDefaultHoldsBetterThanThePapersMetricOnTheTuningScenes) {
+  FreeSpaceOptions paper;
+  paper.colour_metric = ColourMetric::Paper;
+  double ours = 0.0, theirs = 0.0, worst_precision = 1.0;
+  for (const std::string& name : kTuning) {
+    const Scored d = scoreScene("tuning/", name, {}), p = scoreScene("tuning/", name, paper);
+    ours += d.iou / kTuning.size();
+    theirs += p.iou / kTuning.size();
+    worst_precision = std::min(worst_precision, d.precision);
+  }
+  // Measured: 0.83 against 0.50 (docs/freespace.md).
+  EXPECT_GT(ours, theirs + 0.2);
+  EXPECT_GT(ours, 0.8);
+  EXPECT_GT(worst_precision, 0.8);
+}
+
+TEST(FreeSpace, TheDefaultHoldsBetterThanThePapersMetricOnTheHeldBackScenes) {
+  // The evaluation set was never used to choose a default. This checks the
+  // gain holds there; the per-scene bar (IoU >= 0.95, precision >=
+  // 0.98) is not reached yet (docs/freespace.md has the table).
+  FreeSpaceOptions paper;
+  paper.colour_metric = ColourMetric::Paper;
+  double ours = 0.0, theirs = 0.0;
+  for (const std::string& name : kEvaluation) {
+    ours += scoreScene("evaluation/", name, {}).iou / kEvaluation.size();
+    theirs += scoreScene("evaluation/", name, paper).iou / kEvaluation.size();
+  }
+  EXPECT_GT(ours, theirs + 0.15);
+  EXPECT_GT(ours, 0.65);
+}
+
+TEST(FreeSpace, GreyAndSixteenBitImagesWork) {
+  const std::string base = kScenes + "obstacles_indoor_parabolic";
+  const UnifiedCamera cam = readCalibration(base + ".yaml");
+  const cv::Mat colour = cv::imread(base + ".png");
+  const cv::Mat label = cv::imread(base + "_label.png", cv::IMREAD_GRAYSCALE) > 127;
+  cv::Mat grey, deep;
+  cv::cvtColor(colour, grey, cv::COLOR_BGR2GRAY);
+  colour.convertTo(deep, CV_16UC3, 257.0);
+  const FreeSpace a = extractFreeSpace(colour, cam), b = extractFreeSpace(deep, cam), g = extractFreeSpace(grey, cam);
+  EXPECT_GT(maskIoU(a.mask, b.mask, cam.domainMask()), 0.99);  // the same picture
+  EXPECT_GT(maskIoU(g.mask, label, cam.domainMask()), 0.9);
 }

@@ -82,8 +82,14 @@ UnifiedCamera::UnifiedCamera(const CameraParameters& p) : p_(p) {
               num(p.rim_radius) + ")");
   require(finite(p.floor_height) && p.floor_height >= 0.0,
           "floor_height must be >= 0 (got " + num(p.floor_height) + ")");
+  require(p.body_mask.empty() || (p.body_mask.type() == CV_8U && p.body_mask.size() == p.image_size),
+          "the body mask must be 8-bit, one channel, of the image's size " + std::to_string(p.image_size.width) +
+              "x" + std::to_string(p.image_size.height) + " (got " + std::to_string(p.body_mask.cols) + "x" +
+              std::to_string(p.body_mask.rows) + ", " + std::to_string(p.body_mask.channels()) + " channels)");
   require(finite(p.forward_angle) && std::abs(p.forward_angle) <= 360.0,
           "forward_angle must be in [-360, 360] degrees (got " + num(p.forward_angle) + ")");
+  // The camera's own copy, 0/255: nobody else can change it afterwards.
+  if (!p.body_mask.empty()) p_.body_mask = p.body_mask != 0;
 }
 
 UnifiedCamera UnifiedCamera::fromMirror(const MirrorGeometry& mirror, double lens_scale,
@@ -325,6 +331,17 @@ cv::Mat UnifiedCamera::domainMask() const {
     uchar* row = mask.ptr<uchar>(y);
     for (int x = 0; x < mask.cols; ++x) row[x] = inMirror(cv::Point2d(x, y)) ? 255 : 0;
   }
+  return mask;
+}
+
+cv::Mat UnifiedCamera::footprintMask() const {
+  cv::Mat mask(p_.image_size, CV_8U, cv::Scalar(0));
+  if (p_.blind_radius > 0.0)
+    for (int y = 0; y < mask.rows; ++y) {
+      uchar* row = mask.ptr<uchar>(y);
+      for (int x = 0; x < mask.cols; ++x) row[x] = radius(cv::Point2d(x, y)) <= p_.blind_radius ? 255 : 0;
+    }
+  if (!p_.body_mask.empty()) mask.setTo(255, p_.body_mask != 0);
   return mask;
 }
 

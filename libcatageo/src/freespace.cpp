@@ -4,6 +4,8 @@
 #include <catageo/freespace.hpp>
 #include <catageo/mesh.hpp>
 
+#include "freespace_cues.hpp"
+
 #include <opencv2/imgproc.hpp>
 
 #include <algorithm>
@@ -27,6 +29,7 @@ const char* toString(ThresholdMethod method) {
     case ThresholdMethod::Given: return "given";
     case ThresholdMethod::Valley: return "valley";
     case ThresholdMethod::Otsu: return "otsu";
+    case ThresholdMethod::CompetingFronts: return "competing-fronts";
   }
   return "unknown";
 }
@@ -159,39 +162,129 @@ double maskIoU(cv::InputArray aIn, cv::InputArray bIn, cv::InputArray domainIn) 
   return u == 0 ? 1.0 : static_cast<double>(cv::countNonZero(inter)) / u;
 }
 
+const char* toString(ColourMetric metric) {
+  switch (metric) {
+    case ColourMetric::Paper: return "paper";
+    case ColourMetric::QuasiInvariant: return "quasi-invariant";
+  }
+  return "unknown";
+}
+
+namespace {
+
+constexpr int kSectors = 16;
+
+cv::Mat disc(int radius) { return cv::getStructuringElement(cv::MORPH_ELLIPSE, {2 * radius + 1, 2 * radius + 1}); }
+
+}  // namespace
+
 struct FreeSpaceExtractor::Impl {
   UnifiedCamera camera;
   FreeSpaceOptions options;
-  cv::Mat domain;                  // the mirror's image
-  cv::Mat seed_ring;               // CV_8U: the ring just outside the blind spot
-  cv::Mat touch_ring;              // the same a pixel wider: the floor component touches it
+  double appearance = 0.0;  // resolved options
+  bool competing = false;
+  cv::Mat domain;           // the mirror's image
+  cv::Mat body;             // the body mask (0/255) or empty
+  cv::Mat body_band;        // the body and a band around it where its own edges lie
+  cv::Mat seed_ring;        // CV_8U: the ring just outside the footprint, near the robot
+  cv::Mat touch_ring;       // the same a pixel wider: the floor component touches it
   std::vector<cv::Point> seeds;
+  std::vector<int> seed_sector;
+  cv::Mat above_horizon;    // never floor: where the non-floor front starts
+  cv::Mat non_floor_region; // the domain without the body
   std::unique_ptr<GridFastMarching> solver;  // its buffers live from frame to frame
   std::unique_ptr<GridMetric> sphere;        // the hybrid metric's camera part
+  detail::FloorModel model;
 
   Impl(const UnifiedCamera& c, const FreeSpaceOptions& o) : camera(c), options(o) {}
+
+  void marchInto(const cv::Mat& metric, const cv::Mat& region) {
+    if (!solver)
+      solver = std::make_unique<GridFastMarching>(GridMetric::fromSamples(metric, domain));
+    else
+      solver->setMetricSamples(metric, domain);
+    solver->setRegion(region);
+  }
 };
 
 FreeSpaceExtractor::FreeSpaceExtractor(const UnifiedCamera& camera, const FreeSpaceOptions& o)
     : impl_(std::make_unique<Impl>(camera, o)) {
   if (!(o.max_distance > 0.0)) throw InvalidArgument("free space: max_distance must be > 0");
+  if (!(o.competing_limit > 0.0)) throw InvalidArgument("free space: competing_limit must be > 0");
   if (o.threshold < 0.0 || !std::isfinite(o.threshold)) throw InvalidArgument("free space: threshold must be >= 0");
   if (!(o.seed_margin > 0.0)) throw InvalidArgument("free space: seed_margin must be > 0 px");
+  if (!(o.intensity_weight >= 0.0 && o.intensity_weight <= 1.0))
+    throw InvalidArgument("free space: intensity_weight must be in [0, 1]");
+  if (!(o.appearance_scale >= 0.0) || !(o.texture_damping >= 0.0 && o.texture_damping <= 1.0))
+    throw InvalidArgument("free space: appearance_scale must be >= 0 and texture_damping in [0, 1]");
+  if (o.median_size < 0 || (o.median_size > 1 && o.median_size % 2 == 0))
+    throw InvalidArgument("free space: median_size must be 0, 1 or odd");
   Impl& d = *impl_;
+  const bool qi = o.colour_metric == ColourMetric::QuasiInvariant;
+  d.appearance = o.appearance_weight >= 0.0 ? o.appearance_weight : (qi ? 0.05 : 0.0);
+  d.competing = o.competing_front >= 0 ? o.competing_front != 0 : qi;
   d.domain = camera.domainMask();
-  // Seeds: the ring just outside the blind spot.
-  const double r0 = camera.parameters().blind_radius, r1 = r0 + o.seed_margin;
-  d.seed_ring = cv::Mat::zeros(d.domain.size(), CV_8U);
-  d.touch_ring = cv::Mat::zeros(d.domain.size(), CV_8U);
+  const CameraParameters& p = camera.parameters();
+  const cv::Mat footprint = camera.footprintMask();
+  if (camera.hasBodyMask()) {
+    d.body = p.body_mask.clone();
+    const double support = 3.0 * o.colour.tensor.gradient_sigma + 2.0 * o.colour.tensor.integration_sigma + 1.0;
+    cv::dilate(d.body, d.body_band, disc(static_cast<int>(std::ceil(support))));
+  }
+  // The body's core: the radii about the principal point where it covers a
+  // good part of the circle (the chassis, not the struts that run to the
+  // rim). Seeds lie around the footprint within it.
+  double core = p.blind_radius;
+  if (camera.hasBodyMask()) {
+    const int rmax = static_cast<int>(std::ceil(camera.effectiveRimRadius()));
+    std::vector<int> all(rmax + 2, 0), on(rmax + 2, 0);
+    for (int y = 0; y < footprint.rows; ++y)
+      for (int x = 0; x < footprint.cols; ++x) {
+        const int r = static_cast<int>(camera.radius({double(x), double(y)}));
+        if (r > rmax) continue;
+        ++all[r];
+        on[r] += footprint.at<uint8_t>(y, x) != 0;
+      }
+    for (int r = static_cast<int>(p.blind_radius) + 1; r <= rmax; ++r) {
+      if (all[r] > 0 && on[r] < 0.25 * all[r]) break;
+      core = r;
+    }
+  }
+  // The ring starts two pixels out: the outline's pixels mix the body's
+  // colour with the floor's.
+  cv::Mat ring, wide, gap;
+  cv::dilate(footprint, ring, disc(static_cast<int>(std::ceil(o.seed_margin)) + 2));
+  cv::dilate(footprint, wide, disc(static_cast<int>(std::ceil(o.seed_margin)) + 3));
+  cv::dilate(footprint, gap, disc(2));
+  d.seed_ring = ring & ~gap & d.domain;
+  d.touch_ring = wide & ~footprint;
+  const double cx = p.cx, cy = p.cy;
+  for (int y = 0; y < ring.rows; ++y)
+    for (int x = 0; x < ring.cols; ++x) {
+      const double r = camera.radius({double(x), double(y)});
+      if (r > core + o.seed_margin + 3.0) {
+        d.seed_ring.at<uint8_t>(y, x) = 0;
+        d.touch_ring.at<uint8_t>(y, x) = 0;
+      }
+      if (!d.seed_ring.at<uint8_t>(y, x)) continue;
+      d.seeds.emplace_back(x, y);
+      const double a = std::atan2(y - cy, x - cx) + CV_PI;
+      d.seed_sector.push_back(std::min(kSectors - 1, static_cast<int>(a / (2.0 * CV_PI) * kSectors)));
+    }
+  // Above the horizon nothing is floor: the non-floor front starts there.
+  d.above_horizon = cv::Mat::zeros(d.domain.size(), CV_8U);
+  int above = 0;
   for (int y = 0; y < d.domain.rows; ++y)
     for (int x = 0; x < d.domain.cols; ++x) {
-      const double r = camera.radius({double(x), double(y)});
-      if (r > r0 && r <= r1 + 1.0) d.touch_ring.at<uint8_t>(y, x) = 255;
-      if (r > r0 && r <= r1 && d.domain.at<uint8_t>(y, x)) {
-        d.seeds.emplace_back(x, y);
-        d.seed_ring.at<uint8_t>(y, x) = 255;
+      cv::Vec3d s;
+      if (d.domain.at<uint8_t>(y, x) && camera.lift({double(x), double(y)}, s) && s[2] <= 0.0 &&
+          (d.body.empty() || !d.body.at<uint8_t>(y, x))) {
+        d.above_horizon.at<uint8_t>(y, x) = 255;
+        ++above;
       }
     }
+  if (above == 0) d.competing = false;
+  d.non_floor_region = d.body.empty() ? d.domain : d.domain & ~d.body;
 }
 
 FreeSpaceExtractor::~FreeSpaceExtractor() = default;
@@ -218,45 +311,151 @@ FreeSpace FreeSpaceExtractor::extract(cv::InputArray imageIn) {
                                      std::to_string(camera.imageSize().height));
   const cv::Mat& domain = d.domain;
   FreeSpace out;
-  if (d.seeds.empty()) throw DataError("calibration", "blind_radius", "the seed ring around the blind spot is outside the mirror");
+  if (d.seeds.empty())
+    throw DataError("calibration", "blind_radius", "the seed ring around the robot's footprint is outside the mirror");
 
-  if (o.hybrid_lambda > 0.0) {
-    if (!d.sphere) d.sphere = std::make_unique<GridMetric>(MetricField::sphere(camera), camera.imageSize(), domain);
-    const cv::Mat T = structureTensor(image, o.colour.tensor);
-    cv::Mat Gs = d.sphere->samples(), G;
-    cv::Mat T32;
-    T.convertTo(T32, CV_32FC3, o.hybrid_lambda);
-    G = Gs + T32;
-    if (!d.solver) d.solver = std::make_unique<GridFastMarching>(GridMetric::fromSamples(G, domain));
-    else d.solver->setMetricSamples(G, domain);
-  } else {
-    const cv::Mat G = colourMetricFromTensor(structureTensor(image, o.colour.tensor), o.colour.epsilon, o.colour.scale,
-                                             o.colour.max_anisotropy);
-    if (!d.solver) d.solver = std::make_unique<GridFastMarching>(GridMetric::fromSamples(G, domain));
-    else d.solver->setMetricSamples(G, domain);
+  // The cues: the working image, its edges (after a median filter that
+  // removes thin lines), the floor's likelihood.
+  const cv::Mat img = detail::workingImage(image);
+  cv::Mat smooth = img;
+  if (o.median_size > 1) {
+    if (o.median_size <= 5) {
+      cv::medianBlur(img, smooth, o.median_size);
+    } else {  // OpenCV's large medians need 8 bits
+      cv::Mat u8;
+      img.convertTo(u8, CV_8U, 255.0);
+      cv::medianBlur(u8, u8, o.median_size);
+      u8.convertTo(smooth, CV_32F, 1.0 / 255.0);
+    }
   }
-  GridFastMarching& fm = *d.solver;
-  for (const cv::Point& p : d.seeds) fm.addSourcePixel(p, 0.0);
+  cv::Mat tensor;
+  if (o.hybrid_lambda > 0.0) {
+    cv::Mat T;
+    structureTensor(image, o.colour.tensor).convertTo(T, CV_32FC3, o.hybrid_lambda);
+    tensor = T;
+  } else {
+    tensor = detail::edgeTensor(smooth, o.colour_metric, o.intensity_weight, o.colour.tensor);
+  }
+  std::vector<uint8_t> keep(d.seeds.size(), 1);
+  cv::Mat likelihood, edge_weight, floor_cost;
+  if (d.appearance > 0.0) d.model.learn(img, d.seeds, d.seed_sector, kSectors, keep);
+  for (uint8_t k : keep) (k ? out.seeds_used : out.seeds_dropped) += 1;
+  if (out.seeds_used == 0) throw DataError("image", "", "no seed pixel around the robot looks like floor");
+  if (out.seeds_dropped > 0) {
+    std::ostringstream os;
+    os << out.seeds_dropped << " of " << d.seeds.size()
+       << " seed-ring pixels around the robot do not look like the rest (a person, an object or the robot's "
+          "own body on the ring?) and were not used";
+    out.warnings.push_back(os.str());
+  }
+  const auto hybridSphere = [&](cv::Mat& G) {
+    if (o.hybrid_lambda <= 0.0) return;
+    if (!d.sphere) d.sphere = std::make_unique<GridMetric>(MetricField::sphere(camera), camera.imageSize(), domain);
+    G += d.sphere->samples();
+  };
 
-  // The front stops once the automatic threshold is known (or passes the
-  // given one): beyond it nothing is free.
-  FastMarchingOptions fo;
-  fo.max_distance = o.max_distance;
+  // The non-floor front, from what is never floor, in the edges alone: it
+  // flows down walls and through everything not separated from them by an
+  // edge, and stops at edges, where it meets the floor front.
+  auto nonFloorFront = [&](const cv::Mat& seeds) {
+    cv::Mat cost;  // what looks like floor slows it down
+    if (!likelihood.empty() && o.non_floor_appearance > 0.0)
+      cv::pow(likelihood * static_cast<float>(o.non_floor_appearance * d.appearance), 2.0, cost);
+    cv::Mat G = detail::edgeMetric(tensor, cv::Mat(), cost, o.colour.epsilon, o.colour.scale,
+                                   o.colour.max_anisotropy);
+    hybridSphere(G);
+    d.marchInto(G, d.non_floor_region);
+    d.solver->addSourceMask(seeds);
+    FastMarchingOptions no;
+    no.max_distance = o.max_distance;
+    d.solver->solve(no);
+    out.non_floor_distance = d.solver->distance().clone();
+  };
+  // The floor front. The body is passable (the floor goes on beneath the
+  // robot): no cost inside it, and no edge where its own outline is. With
+  // the competing front, it runs to max_distance (the first arrival
+  // decides); alone, it stops once its threshold is known.
   ValleyFinder finder(o.max_distance);
-  if (o.threshold > 0.0)
-    fo.max_distance = std::min(o.max_distance, o.threshold);
-  else
-    fo.stop_when = [&](double dist) { return finder.add(dist); };
-  fm.solve(fo);
-  out.distance = fm.distance().clone();
+  auto floorFront = [&](const cv::Mat& floor_cost, const cv::Mat& edge_weight, bool to_the_end) {
+    cv::Mat G = detail::edgeMetric(tensor, edge_weight, floor_cost, o.colour.epsilon, o.colour.scale,
+                                   o.colour.max_anisotropy);
+    hybridSphere(G);
+    if (!d.body.empty()) {
+      const cv::Vec3f eps(static_cast<float>(o.colour.epsilon), 0.0f, static_cast<float>(o.colour.epsilon));
+      for (int y = 0; y < G.rows; ++y) {
+        cv::Vec3f* g = G.ptr<cv::Vec3f>(y);
+        const uint8_t* body = d.body.ptr<uint8_t>(y);
+        const uint8_t* band = d.body_band.ptr<uint8_t>(y);
+        const float* cost = floor_cost.empty() ? nullptr : floor_cost.ptr<float>(y);
+        for (int x = 0; x < G.cols; ++x) {
+          if (body[x])
+            g[x] = eps;
+          else if (band[x])
+            g[x] = eps + cv::Vec3f(cost ? cost[x] : 0.0f, 0.0f, cost ? cost[x] : 0.0f);
+        }
+      }
+    }
+    d.marchInto(G, cv::Mat());
+    for (size_t i = 0; i < d.seeds.size(); ++i)
+      if (keep[i]) d.solver->addSourcePixel(d.seeds[i], 0.0);
+    FastMarchingOptions fo;
+    fo.max_distance = o.max_distance;
+    finder = ValleyFinder(o.max_distance);
+    if (o.threshold > 0.0)
+      fo.max_distance = std::min(o.max_distance, o.threshold);
+    else if (to_the_end)
+      fo.max_distance = std::min(o.max_distance, o.competing_limit);
+    else
+      fo.stop_when = [&](double dist) { return finder.add(dist); };
+    d.solver->solve(fo);
+    out.distance = d.solver->distance().clone();
+    if (o.threshold > 0.0) {
+      out.threshold = o.threshold;
+    } else if (to_the_end) {
+      out.threshold = std::min(o.max_distance, o.competing_limit);
+    } else {
+      finder.finish();
+      out.threshold = finder.choice().threshold;
+    }
+  };
+  auto appearanceCosts = [&](cv::Mat& floor_cost, cv::Mat& edge_weight) {
+    likelihood = d.model.likelihood(img, domain, o.appearance_scale);
+    // Edges between two floor-like sides cost texture_damping of an edge.
+    cv::Mat lmin;
+    cv::erode(likelihood, lmin, disc(2));
+    edge_weight = 1.0f - (1.0f - static_cast<float>(o.texture_damping)) * cv::min(lmin, 1.0f);
+    floor_cost = 1.0f - likelihood;
+    cv::pow(floor_cost * static_cast<float>(d.appearance), 2.0, floor_cost);
+  };
+  if (d.appearance > 0.0) appearanceCosts(floor_cost, edge_weight);
+  if (d.competing) nonFloorFront(d.above_horizon);
+  floorFront(floor_cost, edge_weight, d.competing);
+  if (d.appearance > 0.0) {
+    // GrabCut-like: the floor as the first pass found it, well inside its
+    // threshold and won against the non-floor front, teaches the model how
+    // the floor looks farther out; then both fronts run again, the
+    // non-floor one also from what clearly does not look like floor
+    // (objects standing on the floor, which no wall connects to).
+    cv::Mat first = (out.distance <= 0.5 * out.threshold) & domain;
+    if (d.competing) first &= ~(out.non_floor_distance < out.distance);
+    cv::erode(first, first, disc(2));
+    d.model.refit(img, first);
+    appearanceCosts(floor_cost, edge_weight);
+    out.floor_likelihood = likelihood;
+    if (d.competing) {
+      cv::Mat unlike = (likelihood < static_cast<float>(o.non_floor_likelihood)) & d.non_floor_region;
+      cv::erode(unlike, unlike, disc(2));
+      nonFloorFront(d.above_horizon | unlike);
+    }
+    floorFront(floor_cost, edge_weight, d.competing);
+  }
   if (o.threshold > 0.0) {
-    out.threshold = o.threshold;
     out.threshold_method = ThresholdMethod::Given;
     out.confidence = 1.0;
+  } else if (d.competing) {
+    out.threshold_method = ThresholdMethod::CompetingFronts;
   } else {
-    finder.finish();
     const ThresholdChoice c = finder.choice();
-    out.threshold = c.threshold;
     out.threshold_method = c.method;
     out.confidence = c.confidence;
     if (c.method == ThresholdMethod::Otsu) {
@@ -269,26 +468,28 @@ FreeSpace FreeSpaceExtractor::extract(cv::InputArray imageIn) {
   }
 
   cv::Mat mask = (out.distance <= out.threshold) & domain;  // NaN compares false
+  if (d.competing) mask &= ~(out.non_floor_distance < out.distance);  // the non-floor front came first
+  if (!d.body.empty()) mask &= ~d.body;
 
   if (o.morphology_radius > 0) {
-    const int k = 2 * o.morphology_radius + 1;
-    const cv::Mat disc = cv::getStructuringElement(cv::MORPH_ELLIPSE, {k, k});
-    cv::morphologyEx(mask, mask, cv::MORPH_OPEN, disc);
-    cv::morphologyEx(mask, mask, cv::MORPH_CLOSE, disc);
+    const cv::Mat k = disc(o.morphology_radius);
+    cv::morphologyEx(mask, mask, cv::MORPH_OPEN, k);
+    cv::morphologyEx(mask, mask, cv::MORPH_CLOSE, k);
     mask &= domain;
+    if (!d.body.empty()) mask &= ~d.body;
   }
   // Keep what touches the seed ring: the floor the robot stands on.
   cv::Mat labels;
   const int n = cv::connectedComponents(mask, labels, 8, CV_32S);
-  std::vector<uint8_t> keep(n, 0);
+  std::vector<uint8_t> touching(n, 0);
   for (int y = 0; y < labels.rows; ++y)
     for (int x = 0; x < labels.cols; ++x) {
       const int l = labels.at<int>(y, x);
       if (l == 0) continue;
-      if (d.touch_ring.at<uint8_t>(y, x)) keep[l] = 1;
+      if (d.touch_ring.at<uint8_t>(y, x)) touching[l] = 1;
     }
   for (int y = 0; y < labels.rows; ++y)
-    for (int x = 0; x < labels.cols; ++x) mask.at<uchar>(y, x) = keep[labels.at<int>(y, x)] ? 255 : 0;
+    for (int x = 0; x < labels.cols; ++x) mask.at<uchar>(y, x) = touching[labels.at<int>(y, x)] ? 255 : 0;
   // Fill small holes (texture, specks); the blind spot is never free.
   {
     cv::Mat holes = ~mask & domain;
@@ -302,8 +503,33 @@ FreeSpace FreeSpaceExtractor::extract(cv::InputArray imageIn) {
         if (l > 0 && area[l] < o.min_hole_area) mask.at<uchar>(y, x) = 255;
       }
     mask &= domain;
+    if (!d.body.empty()) mask &= ~d.body;
+  }
+  if (o.margin > 0) {  // a safety margin: boundaries are uncertain by about a pixel
+    cv::Mat inner;
+    cv::erode(mask, inner, disc(o.margin));
+    mask = inner;
   }
   out.mask = mask;
+  if (out.threshold_method == ThresholdMethod::CompetingFronts) {
+    // How decisively the outline was drawn: the share of the pixels two to
+    // three pixels outside it that the floor front reached clearly later
+    // than the non-floor front (by a fiftieth of a full edge), or not at all.
+    cv::Mat outside, near;
+    cv::dilate(mask, outside, disc(3));
+    cv::dilate(mask, near, disc(1));
+    outside &= ~near & domain;
+    if (!d.body.empty()) outside &= ~d.body;
+    size_t total = 0, decisive = 0;
+    for (int y = 0; y < outside.rows; ++y)
+      for (int x = 0; x < outside.cols; ++x) {
+        if (!outside.at<uint8_t>(y, x)) continue;
+        ++total;
+        const float f = out.distance.at<float>(y, x), n = out.non_floor_distance.at<float>(y, x);
+        decisive += !(f < INFINITY) || f - n > 0.02f;
+      }
+    out.confidence = total ? static_cast<double>(decisive) / total : 1.0;
+  }
 
   std::vector<std::vector<cv::Point>> contours;
   std::vector<cv::Vec4i> hierarchy;

@@ -61,6 +61,13 @@ struct CameraParameters {
   /// The robot's forward (the robot frame's x), in degrees counter-clockwise
   /// from the top of the image as it is displayed; 0 = the top of the image.
   double forward_angle = 0.0;
+  /// The robot's or camera's own body as seen in the image (chassis, mast,
+  /// cables, struts): CV_8U of image_size, non-zero = body; empty = none.
+  /// Never free space; with the blind spot, the robot's footprint.
+  cv::Mat body_mask;
+  /// Where body_mask was read from, as the calibration file wrote it (kept
+  /// when the calibration is written back).
+  std::string body_mask_file;
 };
 
 /// A calibrated central catadioptric camera. Immutable and cheap to copy;
@@ -134,6 +141,10 @@ class CATAGEO_EXPORT UnifiedCamera {
   double horizonRadius() const;
   /// The image domain as an 8-bit mask (255 = inMirror).
   cv::Mat domainMask() const;
+  /// The robot's footprint in the image: the blind spot and the body mask
+  /// (CV_8U, 255 = footprint), within the image.
+  cv::Mat footprintMask() const;
+  bool hasBodyMask() const noexcept { return !p_.body_mask.empty(); }
 
  private:
   void distort(const cv::Vec2d& m, cv::Vec2d& md, cv::Matx22d* dmd_dm) const;

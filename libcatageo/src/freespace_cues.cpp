@@ -1,0 +1,330 @@
+// SPDX-License-Identifier: GPL-3.0-or-later
+#include "freespace_cues.hpp"
+
+#include <catageo/error.hpp>
+
+#include <opencv2/imgproc.hpp>
+
+#include <algorithm>
+#include <cmath>
+
+namespace catageo::detail {
+namespace {
+
+// 1-D Gaussian and its derivative, sampled at integers and normalised so
+// that the derivative of a unit ramp is exactly 1 (cv::sepFilter2D
+// correlates: the derivative kernel is +i e).
+void gaussianKernels(double sigma, cv::Mat& g, cv::Mat& dg) {
+  if (sigma <= 0.0) {  // Sobel: [1 2 1]/4 smoothing, [-1 0 1]/2 derivative
+    g = (cv::Mat_<float>(3, 1) << 0.25f, 0.5f, 0.25f);
+    dg = (cv::Mat_<float>(3, 1) << -0.5f, 0.0f, 0.5f);
+    return;
+  }
+  const int r = std::max(1, static_cast<int>(std::ceil(3.0 * sigma)));
+  g.create(2 * r + 1, 1, CV_32F);
+  dg.create(2 * r + 1, 1, CV_32F);
+  double sg = 0.0, sdg = 0.0;
+  for (int i = -r; i <= r; ++i) {
+    const double e = std::exp(-0.5 * i * i / (sigma * sigma));
+    sg += e;
+    sdg += i * i * e;
+  }
+  for (int i = -r; i <= r; ++i) {
+    const double e = std::exp(-0.5 * i * i / (sigma * sigma));
+    g.at<float>(i + r) = static_cast<float>(e / sg);
+    dg.at<float>(i + r) = static_cast<float>(i * e / sdg);
+  }
+}
+
+void blur(cv::Mat& m, double sigma) {
+  if (sigma > 0.0) cv::GaussianBlur(m, m, cv::Size(0, 0), sigma, sigma, cv::BORDER_REFLECT);
+}
+
+}  // namespace
+
+cv::Mat workingImage(const cv::Mat& image) {
+  if (image.empty()) throw InvalidArgument("free space: the image is empty");
+  double scale = 1.0;
+  switch (image.depth()) {
+    case CV_8U: scale = 1.0 / 255.0; break;
+    case CV_16U: scale = 1.0 / 65535.0; break;
+    case CV_32F:
+    case CV_64F: break;
+    default: throw InvalidArgument("free space: the image depth must be 8U, 16U, 32F or 64F");
+  }
+  cv::Mat src = image;
+  if (image.channels() == 4) {  // BGRA: the alpha channel is no colour
+    std::vector<cv::Mat> ch;
+    cv::split(image, ch);
+    ch.resize(3);
+    cv::merge(ch, src);
+  } else if (image.channels() == 2) {
+    cv::extractChannel(image, src, 0);
+  } else if (image.channels() != 1 && image.channels() != 3) {
+    throw InvalidArgument("free space: 1 to 4 channels expected");
+  }
+  cv::Mat out;
+  src.convertTo(out, CV_MAKETYPE(CV_32F, src.channels()), scale);
+  return out;
+}
+
+cv::Mat edgeTensor(const cv::Mat& img, ColourMetric metric, double intensity_weight,
+                   const StructureTensorOptions& o) {
+  cv::Mat g, dg;
+  gaussianKernels(o.gradient_sigma, g, dg);
+  std::vector<cv::Mat> ch;
+  cv::split(img, ch);
+  const int n = static_cast<int>(ch.size());
+  std::vector<cv::Mat> fx(n), fy(n), f(n);
+  for (int c = 0; c < n; ++c) {
+    cv::sepFilter2D(ch[c], fx[c], CV_32F, dg, g, cv::Point(-1, -1), 0.0, cv::BORDER_REFLECT);
+    cv::sepFilter2D(ch[c], fy[c], CV_32F, g, dg, cv::Point(-1, -1), 0.0, cv::BORDER_REFLECT);
+  }
+  const bool qi = metric == ColourMetric::QuasiInvariant && n == 3;
+  if (qi)
+    for (int c = 0; c < n; ++c) cv::sepFilter2D(ch[c], f[c], CV_32F, g, g, cv::Point(-1, -1), 0.0, cv::BORDER_REFLECT);
+  cv::Mat t11(img.size(), CV_32F), t12(img.size(), CV_32F), t22(img.size(), CV_32F);
+  const float a2 = static_cast<float>(intensity_weight * intensity_weight);
+  const float inv_sqrt3 = 1.0f / std::sqrt(3.0f);
+  for (int y = 0; y < img.rows; ++y) {
+    float* o11 = t11.ptr<float>(y);
+    float* o12 = t12.ptr<float>(y);
+    float* o22 = t22.ptr<float>(y);
+    if (!qi) {
+      for (int x = 0; x < img.cols; ++x) o11[x] = o12[x] = o22[x] = 0.0f;
+      for (int c = 0; c < n; ++c) {
+        const float* px = fx[c].ptr<float>(y);
+        const float* py = fy[c].ptr<float>(y);
+        for (int x = 0; x < img.cols; ++x) {
+          o11[x] += px[x] * px[x];
+          o12[x] += px[x] * py[x];
+          o22[x] += py[x] * py[x];
+        }
+      }
+      continue;
+    }
+    const float *bx = fx[0].ptr<float>(y), *gx = fx[1].ptr<float>(y), *rx = fx[2].ptr<float>(y);
+    const float *by = fy[0].ptr<float>(y), *gy = fy[1].ptr<float>(y), *ry = fy[2].ptr<float>(y);
+    const float *b = f[0].ptr<float>(y), *gg = f[1].ptr<float>(y), *r = f[2].ptr<float>(y);
+    for (int x = 0; x < img.cols; ++x) {
+      // The shadow-shading direction: the colour itself (grey where dark).
+      float ex = b[x], ey = gg[x], ez = r[x];
+      const float len = std::sqrt(ex * ex + ey * ey + ez * ez);
+      if (len > 1e-3f) {
+        ex /= len;
+        ey /= len;
+        ez /= len;
+      } else {
+        ex = ey = ez = inv_sqrt3;
+      }
+      // Derivatives along it (shadows, shading, intensity edges) and across
+      // it (the quasi-invariant: changes of chromaticity).
+      const float sx = bx[x] * ex + gx[x] * ey + rx[x] * ez, sy = by[x] * ex + gy[x] * ey + ry[x] * ez;
+      const float qx0 = bx[x] - sx * ex, qx1 = gx[x] - sx * ey, qx2 = rx[x] - sx * ez;
+      const float qy0 = by[x] - sy * ex, qy1 = gy[x] - sy * ey, qy2 = ry[x] - sy * ez;
+      o11[x] = qx0 * qx0 + qx1 * qx1 + qx2 * qx2 + a2 * sx * sx;
+      o12[x] = qx0 * qy0 + qx1 * qy1 + qx2 * qy2 + a2 * sx * sy;
+      o22[x] = qy0 * qy0 + qy1 * qy1 + qy2 * qy2 + a2 * sy * sy;
+    }
+  }
+  blur(t11, o.integration_sigma);
+  blur(t12, o.integration_sigma);
+  blur(t22, o.integration_sigma);
+  cv::Mat out;
+  cv::merge(std::vector<cv::Mat>{t11, t12, t22}, out);
+  return out;
+}
+
+cv::Mat edgeMetric(const cv::Mat& tensor, const cv::Mat& weight, const cv::Mat& iso, double epsilon, double scale,
+                   double max_anisotropy) {
+  const float floor_share = max_anisotropy > 0.0 ? static_cast<float>(1.0 / (max_anisotropy * max_anisotropy)) : 0.0f;
+  const float eps = static_cast<float>(epsilon), sc = static_cast<float>(scale);
+  cv::Mat out(tensor.size(), CV_32FC3);
+  for (int y = 0; y < tensor.rows; ++y) {
+    const cv::Vec3f* t = tensor.ptr<cv::Vec3f>(y);
+    const float* w = weight.empty() ? nullptr : weight.ptr<float>(y);
+    const float* s = iso.empty() ? nullptr : iso.ptr<float>(y);
+    cv::Vec3f* g = out.ptr<cv::Vec3f>(y);
+    for (int x = 0; x < tensor.cols; ++x) {
+      const float a = t[x][0], b = t[x][1], c = t[x][2];
+      const float k1 = 0.5f * (a + c) + std::sqrt(0.25f * (a - c) * (a - c) + b * b);
+      // The eigenvector of k1 from the better-conditioned row of (T - k1 I).
+      float vx = a >= c ? k1 - c : b, vy = a >= c ? b : k1 - a;
+      const float n = std::sqrt(vx * vx + vy * vy);
+      if (n > 0.0f) {
+        vx /= n;
+        vy /= n;
+      } else {
+        vx = 1.0f;
+        vy = 0.0f;
+      }
+      const float k = sc * k1 * (w ? w[x] : 1.0f);
+      const float add = s ? s[x] : 0.0f;
+      const float diag = std::max(eps, k * floor_share) + add;
+      g[x] = cv::Vec3f(k * vx * vx + diag, k * vx * vy, k * vy * vy + diag);
+    }
+  }
+  return out;
+}
+
+namespace {
+
+struct Features {
+  float r, g, log_i;
+};
+
+constexpr float kLogMin = -4.6f, kLogMax = 0.05f;  // log intensity range: 0.01 .. 1.05
+
+inline Features features(const float* p, int channels) {
+  if (channels == 1) return {0.0f, 0.0f, std::log(std::max(p[0], 0.0f) + 0.01f)};
+  const float s = p[0] + p[1] + p[2];
+  const float inv = s > 1e-4f ? 1.0f / s : 0.0f;
+  return {p[2] * inv, p[1] * inv, std::log(std::max(s / 3.0f, 0.0f) + 0.01f)};
+}
+
+inline int chromaBin(float v, int bins) { return std::clamp(static_cast<int>(v * bins), 0, bins - 1); }
+inline int intensityBin(float l, int bins) {
+  return std::clamp(static_cast<int>((l - kLogMin) / (kLogMax - kLogMin) * bins), 0, bins - 1);
+}
+
+// Gaussian smoothing of a 1-D or 2-D histogram (bins x bins, row major).
+void smoothHistogram(std::vector<float>& h, int cols, int rows, double sigma) {
+  cv::Mat m(rows, cols, CV_32F, h.data());
+  cv::GaussianBlur(m, m, cv::Size(0, 0), sigma, rows > 1 ? sigma : 1e-6, cv::BORDER_CONSTANT);
+}
+
+// Normalises h so that a typical seed's bin (the 20th percentile of the
+// seeds' values) is 1, capped at 1.
+void normalise(std::vector<float>& h, std::vector<float> at_seeds) {
+  if (at_seeds.empty()) return;
+  std::nth_element(at_seeds.begin(), at_seeds.begin() + at_seeds.size() / 5, at_seeds.end());
+  const float typical = std::max(at_seeds[at_seeds.size() / 5], 1e-12f);
+  for (float& v : h) v = std::min(1.0f, v / typical);
+}
+
+}  // namespace
+
+void FloorModel::learn(const cv::Mat& img, const std::vector<cv::Point>& seeds, const std::vector<int>& sector,
+                       int sectors, std::vector<uint8_t>& keep) {
+  const int channels = img.channels();
+  colour_ = channels == 3;
+  keep.assign(seeds.size(), 1);
+  std::vector<Features> feat(seeds.size());
+  for (size_t i = 0; i < seeds.size(); ++i) feat[i] = features(img.ptr<float>(seeds[i].y) + channels * seeds[i].x, channels);
+
+  // Sectors whose median colour is far from the median of the sectors' are
+  // not floor (a person, a box, a foot on the ring): chromaticity for
+  // colour cameras, intensity for grey ones (darker may be a shadow).
+  std::vector<std::vector<Features>> per(sectors);
+  for (size_t i = 0; i < seeds.size(); ++i) per[sector[i]].push_back(feat[i]);
+  auto median = [](std::vector<float> v) {
+    std::nth_element(v.begin(), v.begin() + v.size() / 2, v.end());
+    return v[v.size() / 2];
+  };
+  std::vector<Features> med(sectors);
+  std::vector<float> mr, mg, ml;
+  for (int s = 0; s < sectors; ++s) {
+    if (per[s].empty()) continue;
+    std::vector<float> r, g, l;
+    for (const Features& f : per[s]) {
+      r.push_back(f.r);
+      g.push_back(f.g);
+      l.push_back(f.log_i);
+    }
+    med[s] = {median(r), median(g), median(l)};
+    mr.push_back(med[s].r);
+    mg.push_back(med[s].g);
+    ml.push_back(med[s].log_i);
+  }
+  if (mr.empty()) return;
+  const Features ref{median(mr), median(mg), median(ml)};
+  std::vector<uint8_t> bad(sectors, 0);
+  for (int s = 0; s < sectors; ++s) {
+    if (per[s].empty()) continue;
+    if (colour_)
+      bad[s] = std::hypot(med[s].r - ref.r, med[s].g - ref.g) > 0.05f;
+    else
+      bad[s] = med[s].log_i - ref.log_i > std::log(2.0f) || med[s].log_i - ref.log_i < -std::log(4.0f);
+  }
+  int good = 0;
+  for (int s = 0; s < sectors; ++s) good += !per[s].empty() && !bad[s];
+  if (good * 2 < static_cast<int>(mr.size())) std::fill(bad.begin(), bad.end(), 0);  // no majority: keep all
+  for (size_t i = 0; i < seeds.size(); ++i) keep[i] = !bad[sector[i]];
+
+  std::vector<cv::Point> used;
+  for (size_t i = 0; i < seeds.size(); ++i)
+    if (keep[i]) used.push_back(seeds[i]);
+  fit(img, used);
+}
+
+void FloorModel::refit(const cv::Mat& img, const cv::Mat& mask) {
+  std::vector<cv::Point> points;
+  for (int y = 0; y < mask.rows; y += 2)
+    for (int x = 0; x < mask.cols; x += 2)
+      if (mask.at<uint8_t>(y, x)) points.emplace_back(x, y);
+  if (points.size() >= 100) fit(img, points);
+}
+
+void FloorModel::fit(const cv::Mat& img, const std::vector<cv::Point>& points) {
+  const int channels = img.channels();
+  std::vector<Features> feat(points.size());
+  for (size_t i = 0; i < points.size(); ++i)
+    feat[i] = features(img.ptr<float>(points[i].y) + channels * points[i].x, channels);
+  chroma_.assign(kChromaBins * kChromaBins, 0.0f);
+  intensity_.assign(kIntensityBins, 0.0f);
+  for (const Features& f : feat) {
+    chroma_[chromaBin(f.g, kChromaBins) * kChromaBins + chromaBin(f.r, kChromaBins)] += 1.0f;
+    intensity_[intensityBin(f.log_i, kIntensityBins)] += 1.0f;
+  }
+  smoothHistogram(chroma_, kChromaBins, kChromaBins, 2.0);
+  smoothHistogram(intensity_, kIntensityBins, 1, 2.0);
+  // Shadows: darker than a floor mode by up to 6x is as likely as the mode;
+  // sunlit floor where the seeds are in shade, the light changing across
+  // the floor, vignetting: brighter by up to 4x (1.6x for grey cameras).
+  const float per_bin = (kLogMax - kLogMin) / kIntensityBins;
+  // Colour cameras have chromaticity to tell floor apart; a grey one has
+  // intensity only, so it tolerates less.
+  const float up = colour_ ? 4.0f : 1.6f;
+  const int darker = static_cast<int>(std::log(6.0f) / per_bin), brighter = static_cast<int>(std::log(up) / per_bin);
+  std::vector<float> extended(kIntensityBins, 0.0f);
+  for (int i = 0; i < kIntensityBins; ++i)
+    for (int j = std::max(0, i - brighter); j <= std::min(kIntensityBins - 1, i + darker); ++j)
+      extended[i] = std::max(extended[i], intensity_[j]);
+  std::vector<float> at_c, at_i;
+  for (const Features& f : feat) {
+    at_c.push_back(chroma_[chromaBin(f.g, kChromaBins) * kChromaBins + chromaBin(f.r, kChromaBins)]);
+    at_i.push_back(extended[intensityBin(f.log_i, kIntensityBins)]);
+  }
+  intensity_ = extended;
+  normalise(chroma_, at_c);
+  normalise(intensity_, at_i);
+}
+
+cv::Mat FloorModel::likelihood(const cv::Mat& img, const cv::Mat& domain, double scale) const {
+  cv::Mat L(img.size(), CV_32F, cv::Scalar(0.0f));
+  if (intensity_.empty()) return L;
+  const int channels = img.channels();
+  for (int y = 0; y < img.rows; ++y) {
+    const float* p = img.ptr<float>(y);
+    const uint8_t* d = domain.ptr<uint8_t>(y);
+    float* out = L.ptr<float>(y);
+    for (int x = 0; x < img.cols; ++x) {
+      if (!d[x]) continue;
+      const Features f = features(p + channels * x, channels);
+      float l = intensity_[intensityBin(f.log_i, kIntensityBins)];
+      if (colour_) {
+        // Chromaticity is noise where it is dark: trust it as far as the
+        // pixel is bright.
+        const float s = p[channels * x] + p[channels * x + 1] + p[channels * x + 2];
+        const float trust = s / (s + 0.15f);
+        const float c = chroma_[chromaBin(f.g, kChromaBins) * kChromaBins + chromaBin(f.r, kChromaBins)];
+        l *= trust * c + (1.0f - trust);
+      }
+      out[x] = l;
+    }
+  }
+  blur(L, scale);
+  return L;
+}
+
+}  // namespace catageo::detail
