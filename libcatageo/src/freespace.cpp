@@ -178,37 +178,152 @@ cv::Mat disc(int radius) { return cv::getStructuringElement(cv::MORPH_ELLIPSE, {
 
 }  // namespace
 
+namespace {
+
+// The camera scaled to a working resolution: pixel centres follow
+// cv::resize (x' = (x + 0.5) s - 0.5).
+UnifiedCamera scaledCamera(const UnifiedCamera& camera, cv::Size size) {
+  CameraParameters p = camera.parameters();
+  const double sx = static_cast<double>(size.width) / p.image_size.width;
+  const double sy = static_cast<double>(size.height) / p.image_size.height;
+  const double s = 0.5 * (sx + sy);
+  p.image_size = size;
+  p.fx *= sx;
+  p.fy *= sy;
+  p.skew *= sx;
+  p.cx = (p.cx + 0.5) * sx - 0.5;
+  p.cy = (p.cy + 0.5) * sy - 0.5;
+  p.blind_radius *= s;
+  p.rim_radius *= s;
+  if (!p.body_mask.empty()) {
+    cv::Mat b;
+    cv::resize(p.body_mask, b, size, 0, 0, cv::INTER_AREA);
+    p.body_mask = b > 0;  // any share of body makes a working pixel body
+  }
+  return UnifiedCamera(p);
+}
+
+// What free space derives from a camera alone, at one resolution.
+struct Layout {
+  cv::Mat domain;            // the mirror's image
+  cv::Mat body;              // the body mask (0/255) or empty
+  cv::Mat body_band;         // the body and a band around it where its own edges lie
+  cv::Mat touch_ring;        // the floor component touches it
+  std::vector<cv::Point> seeds;  // the ring just outside the footprint, near the robot
+  std::vector<int> seed_sector;
+  cv::Mat above_horizon;     // never floor: where the non-floor front starts
+  cv::Mat non_floor_region;  // the domain without the body
+  size_t above = 0;
+
+  Layout(const UnifiedCamera& camera, const FreeSpaceOptions& o, double px) {
+    // px: pixels of this resolution per full-resolution pixel
+    domain = camera.domainMask();
+    const CameraParameters& p = camera.parameters();
+    const cv::Mat footprint = camera.footprintMask();
+    if (camera.hasBodyMask()) {
+      body = p.body_mask.clone();
+      const double support = 3.0 * o.colour.tensor.gradient_sigma + 2.0 * o.colour.tensor.integration_sigma + 1.0;
+      cv::dilate(body, body_band, disc(static_cast<int>(std::ceil(support))));
+    }
+    // The body's core: the radii about the principal point where it covers
+    // a good part of the circle (the chassis, not the struts that run to
+    // the rim). Seeds lie around the footprint within it.
+    double core = p.blind_radius;
+    if (camera.hasBodyMask()) {
+      const int rmax = static_cast<int>(std::ceil(camera.effectiveRimRadius()));
+      std::vector<int> all(rmax + 2, 0), on(rmax + 2, 0);
+      for (int y = 0; y < footprint.rows; ++y)
+        for (int x = 0; x < footprint.cols; ++x) {
+          const int r = static_cast<int>(camera.radius({double(x), double(y)}));
+          if (r > rmax) continue;
+          ++all[r];
+          on[r] += footprint.at<uint8_t>(y, x) != 0;
+        }
+      for (int r = static_cast<int>(p.blind_radius) + 1; r <= rmax; ++r) {
+        if (all[r] > 0 && on[r] < 0.25 * all[r]) break;
+        core = r;
+      }
+    }
+    // The ring starts two (full-resolution) pixels out: the outline's pixels
+    // mix the body's colour with the floor's.
+    const int margin = std::max(1, static_cast<int>(std::ceil(o.seed_margin * px)));
+    const int gap_px = std::max(1, static_cast<int>(std::lround(2.0 * px)));
+    cv::Mat ring, wide, gap;
+    cv::dilate(footprint, ring, disc(margin + gap_px));
+    cv::dilate(footprint, wide, disc(margin + gap_px + 1));
+    cv::dilate(footprint, gap, disc(gap_px));
+    cv::Mat seed_ring = ring & ~gap & domain;
+    touch_ring = wide & ~footprint;
+    const double cx = p.cx, cy = p.cy, limit = core + margin + gap_px + 1.0;
+    for (int y = 0; y < ring.rows; ++y)
+      for (int x = 0; x < ring.cols; ++x) {
+        if (camera.radius({double(x), double(y)}) > limit) {
+          seed_ring.at<uint8_t>(y, x) = 0;
+          touch_ring.at<uint8_t>(y, x) = 0;
+        }
+        if (!seed_ring.at<uint8_t>(y, x)) continue;
+        seeds.emplace_back(x, y);
+        const double a = std::atan2(y - cy, x - cx) + CV_PI;
+        seed_sector.push_back(std::min(kSectors - 1, static_cast<int>(a / (2.0 * CV_PI) * kSectors)));
+      }
+    // Above the horizon nothing is floor: the non-floor front starts there.
+    above_horizon = cv::Mat::zeros(domain.size(), CV_8U);
+    for (int y = 0; y < domain.rows; ++y)
+      for (int x = 0; x < domain.cols; ++x) {
+        cv::Vec3d s;
+        if (domain.at<uint8_t>(y, x) && camera.lift({double(x), double(y)}, s) && s[2] <= 0.0 &&
+            (body.empty() || !body.at<uint8_t>(y, x))) {
+          above_horizon.at<uint8_t>(y, x) = 255;
+          ++above;
+        }
+      }
+    non_floor_region = body.empty() ? domain : domain & ~body;
+  }
+};
+
+}  // namespace
+
 struct FreeSpaceExtractor::Impl {
   UnifiedCamera camera;
   FreeSpaceOptions options;
   double appearance = 0.0;  // resolved options
   bool competing = false;
-  cv::Mat domain;           // the mirror's image
-  cv::Mat body;             // the body mask (0/255) or empty
-  cv::Mat body_band;        // the body and a band around it where its own edges lie
-  cv::Mat seed_ring;        // CV_8U: the ring just outside the footprint, near the robot
-  cv::Mat touch_ring;       // the same a pixel wider: the floor component touches it
-  std::vector<cv::Point> seeds;
-  std::vector<int> seed_sector;
-  cv::Mat above_horizon;    // never floor: where the non-floor front starts
-  cv::Mat non_floor_region; // the domain without the body
+  double anisotropy = 0.0;
+  cv::Size work_size;       // the working resolution
+  UnifiedCamera work_camera;
+  Layout full, work;
   std::unique_ptr<GridFastMarching> solver;  // its buffers live from frame to frame
   std::unique_ptr<GridMetric> sphere;        // the hybrid metric's camera part
   detail::FloorModel model;
 
-  Impl(const UnifiedCamera& c, const FreeSpaceOptions& o) : camera(c), options(o) {}
+  Impl(const UnifiedCamera& c, const FreeSpaceOptions& o, cv::Size ws)
+      : camera(c), options(o), work_size(ws), work_camera(scaledCamera(c, ws)), full(c, o, 1.0),
+        work(work_camera, o, static_cast<double>(ws.width) / c.imageSize().width) {}
 
   void marchInto(const cv::Mat& metric, const cv::Mat& region) {
     if (!solver)
-      solver = std::make_unique<GridFastMarching>(GridMetric::fromSamples(metric, domain));
+      solver = std::make_unique<GridFastMarching>(GridMetric::fromSamples(metric, work.domain));
     else
-      solver->setMetricSamples(metric, domain);
+      solver->setMetricSamples(metric, work.domain);
     solver->setRegion(region);
   }
 };
 
-FreeSpaceExtractor::FreeSpaceExtractor(const UnifiedCamera& camera, const FreeSpaceOptions& o)
-    : impl_(std::make_unique<Impl>(camera, o)) {
+namespace {
+
+cv::Size workingSize(const UnifiedCamera& camera, const FreeSpaceOptions& o) {
+  if (!(o.working_scale >= 0.0 && o.working_scale <= 1.0) || !std::isfinite(o.working_scale))
+    throw InvalidArgument("free space: working_scale must be in [0, 1] (0: automatic)");
+  // Automatic: the mirror's radius at about 160 px, never enlarged.
+  const double s = o.working_scale > 0.0 ? o.working_scale : std::min(1.0, 160.0 / camera.effectiveRimRadius());
+  const cv::Size full = camera.imageSize();
+  return {std::max(8, static_cast<int>(std::lround(full.width * s))),
+          std::max(8, static_cast<int>(std::lround(full.height * s)))};
+}
+
+}  // namespace
+
+FreeSpaceExtractor::FreeSpaceExtractor(const UnifiedCamera& camera, const FreeSpaceOptions& o) {
   if (!(o.max_distance > 0.0)) throw InvalidArgument("free space: max_distance must be > 0");
   if (!(o.competing_limit > 0.0)) throw InvalidArgument("free space: competing_limit must be > 0");
   if (o.threshold < 0.0 || !std::isfinite(o.threshold)) throw InvalidArgument("free space: threshold must be >= 0");
@@ -219,72 +334,16 @@ FreeSpaceExtractor::FreeSpaceExtractor(const UnifiedCamera& camera, const FreeSp
     throw InvalidArgument("free space: appearance_scale must be >= 0 and texture_damping in [0, 1]");
   if (o.median_size < 0 || (o.median_size > 1 && o.median_size % 2 == 0))
     throw InvalidArgument("free space: median_size must be 0, 1 or odd");
+  if (o.margin < 0) throw InvalidArgument("free space: margin must be >= 0 px");
+  impl_ = std::make_unique<Impl>(camera, o, workingSize(camera, o));
   Impl& d = *impl_;
   const bool qi = o.colour_metric == ColourMetric::QuasiInvariant;
   d.appearance = o.appearance_weight >= 0.0 ? o.appearance_weight : (qi ? 0.05 : 0.0);
-  d.competing = o.competing_front >= 0 ? o.competing_front != 0 : qi;
-  d.domain = camera.domainMask();
-  const CameraParameters& p = camera.parameters();
-  const cv::Mat footprint = camera.footprintMask();
-  if (camera.hasBodyMask()) {
-    d.body = p.body_mask.clone();
-    const double support = 3.0 * o.colour.tensor.gradient_sigma + 2.0 * o.colour.tensor.integration_sigma + 1.0;
-    cv::dilate(d.body, d.body_band, disc(static_cast<int>(std::ceil(support))));
-  }
-  // The body's core: the radii about the principal point where it covers a
-  // good part of the circle (the chassis, not the struts that run to the
-  // rim). Seeds lie around the footprint within it.
-  double core = p.blind_radius;
-  if (camera.hasBodyMask()) {
-    const int rmax = static_cast<int>(std::ceil(camera.effectiveRimRadius()));
-    std::vector<int> all(rmax + 2, 0), on(rmax + 2, 0);
-    for (int y = 0; y < footprint.rows; ++y)
-      for (int x = 0; x < footprint.cols; ++x) {
-        const int r = static_cast<int>(camera.radius({double(x), double(y)}));
-        if (r > rmax) continue;
-        ++all[r];
-        on[r] += footprint.at<uint8_t>(y, x) != 0;
-      }
-    for (int r = static_cast<int>(p.blind_radius) + 1; r <= rmax; ++r) {
-      if (all[r] > 0 && on[r] < 0.25 * all[r]) break;
-      core = r;
-    }
-  }
-  // The ring starts two pixels out: the outline's pixels mix the body's
-  // colour with the floor's.
-  cv::Mat ring, wide, gap;
-  cv::dilate(footprint, ring, disc(static_cast<int>(std::ceil(o.seed_margin)) + 2));
-  cv::dilate(footprint, wide, disc(static_cast<int>(std::ceil(o.seed_margin)) + 3));
-  cv::dilate(footprint, gap, disc(2));
-  d.seed_ring = ring & ~gap & d.domain;
-  d.touch_ring = wide & ~footprint;
-  const double cx = p.cx, cy = p.cy;
-  for (int y = 0; y < ring.rows; ++y)
-    for (int x = 0; x < ring.cols; ++x) {
-      const double r = camera.radius({double(x), double(y)});
-      if (r > core + o.seed_margin + 3.0) {
-        d.seed_ring.at<uint8_t>(y, x) = 0;
-        d.touch_ring.at<uint8_t>(y, x) = 0;
-      }
-      if (!d.seed_ring.at<uint8_t>(y, x)) continue;
-      d.seeds.emplace_back(x, y);
-      const double a = std::atan2(y - cy, x - cx) + CV_PI;
-      d.seed_sector.push_back(std::min(kSectors - 1, static_cast<int>(a / (2.0 * CV_PI) * kSectors)));
-    }
-  // Above the horizon nothing is floor: the non-floor front starts there.
-  d.above_horizon = cv::Mat::zeros(d.domain.size(), CV_8U);
-  int above = 0;
-  for (int y = 0; y < d.domain.rows; ++y)
-    for (int x = 0; x < d.domain.cols; ++x) {
-      cv::Vec3d s;
-      if (d.domain.at<uint8_t>(y, x) && camera.lift({double(x), double(y)}, s) && s[2] <= 0.0 &&
-          (d.body.empty() || !d.body.at<uint8_t>(y, x))) {
-        d.above_horizon.at<uint8_t>(y, x) = 255;
-        ++above;
-      }
-    }
-  if (above == 0) d.competing = false;
-  d.non_floor_region = d.body.empty() ? d.domain : d.domain & ~d.body;
+  d.competing = (o.competing_front >= 0 ? o.competing_front != 0 : qi) && d.work.above > 0;
+  // With quasi-invariants the anisotropy stays within 1 + sqrt(2), where
+  // the lattice's 45-degree triangles are all acute: no split triangles.
+  d.anisotropy = qi && o.colour.max_anisotropy > 0.0 ? std::min(o.colour.max_anisotropy, 1.0 + std::sqrt(2.0))
+                                                     : o.colour.max_anisotropy;
 }
 
 FreeSpaceExtractor::~FreeSpaceExtractor() = default;
@@ -309,48 +368,54 @@ FreeSpace FreeSpaceExtractor::extract(cv::InputArray imageIn) {
     throw DataError("image", "", "the image is " + std::to_string(image.cols) + "x" + std::to_string(image.rows) +
                                      " but the calibration is " + std::to_string(camera.imageSize().width) + "x" +
                                      std::to_string(camera.imageSize().height));
-  const cv::Mat& domain = d.domain;
   FreeSpace out;
-  if (d.seeds.empty())
+  const Layout& w = d.work;  // the fronts run at the working resolution
+  const cv::Mat& domain = w.domain;
+  if (w.seeds.empty())
     throw DataError("calibration", "blind_radius", "the seed ring around the robot's footprint is outside the mirror");
+  const double scale = static_cast<double>(d.work_size.width) / camera.imageSize().width;
 
   // The cues: the working image, its edges (after a median filter that
   // removes thin lines), the floor's likelihood.
-  const cv::Mat img = detail::workingImage(image);
+  cv::Mat img = detail::workingImage(image);
+  if (d.work_size != img.size()) cv::resize(img, img, d.work_size, 0, 0, cv::INTER_AREA);
   cv::Mat smooth = img;
-  if (o.median_size > 1) {
-    if (o.median_size <= 5) {
-      cv::medianBlur(img, smooth, o.median_size);
+  const int median = o.median_size > 1 ? std::max(1, 2 * static_cast<int>(std::lround(0.5 * (o.median_size * scale - 1))) + 1) : 1;
+  if (median > 1) {
+    if (median <= 5) {
+      cv::medianBlur(img, smooth, median);
     } else {  // OpenCV's large medians need 8 bits
       cv::Mat u8;
       img.convertTo(u8, CV_8U, 255.0);
-      cv::medianBlur(u8, u8, o.median_size);
+      cv::medianBlur(u8, u8, median);
       u8.convertTo(smooth, CV_32F, 1.0 / 255.0);
     }
   }
   cv::Mat tensor;
   if (o.hybrid_lambda > 0.0) {
     cv::Mat T;
-    structureTensor(image, o.colour.tensor).convertTo(T, CV_32FC3, o.hybrid_lambda);
+    structureTensor(img, o.colour.tensor).convertTo(T, CV_32FC3, o.hybrid_lambda);
     tensor = T;
   } else {
     tensor = detail::edgeTensor(smooth, o.colour_metric, o.intensity_weight, o.colour.tensor);
   }
-  std::vector<uint8_t> keep(d.seeds.size(), 1);
+  std::vector<uint8_t> keep(w.seeds.size(), 1);
   cv::Mat likelihood, edge_weight, floor_cost;
-  if (d.appearance > 0.0) d.model.learn(img, d.seeds, d.seed_sector, kSectors, keep);
+  if (d.appearance > 0.0) d.model.learn(img, w.seeds, w.seed_sector, kSectors, keep);
+  // Costs per pixel are per full-resolution pixel.
+  const float lambda = static_cast<float>(d.appearance / scale);
   for (uint8_t k : keep) (k ? out.seeds_used : out.seeds_dropped) += 1;
   if (out.seeds_used == 0) throw DataError("image", "", "no seed pixel around the robot looks like floor");
   if (out.seeds_dropped > 0) {
     std::ostringstream os;
-    os << out.seeds_dropped << " of " << d.seeds.size()
+    os << out.seeds_dropped << " of " << w.seeds.size()
        << " seed-ring pixels around the robot do not look like the rest (a person, an object or the robot's "
           "own body on the ring?) and were not used";
     out.warnings.push_back(os.str());
   }
   const auto hybridSphere = [&](cv::Mat& G) {
     if (o.hybrid_lambda <= 0.0) return;
-    if (!d.sphere) d.sphere = std::make_unique<GridMetric>(MetricField::sphere(camera), camera.imageSize(), domain);
+    if (!d.sphere) d.sphere = std::make_unique<GridMetric>(MetricField::sphere(d.work_camera), d.work_size, domain);
     G += d.sphere->samples();
   };
 
@@ -360,11 +425,11 @@ FreeSpace FreeSpaceExtractor::extract(cv::InputArray imageIn) {
   auto nonFloorFront = [&](const cv::Mat& seeds) {
     cv::Mat cost;  // what looks like floor slows it down
     if (!likelihood.empty() && o.non_floor_appearance > 0.0)
-      cv::pow(likelihood * static_cast<float>(o.non_floor_appearance * d.appearance), 2.0, cost);
+      cv::pow(likelihood * (static_cast<float>(o.non_floor_appearance) * lambda), 2.0, cost);
     cv::Mat G = detail::edgeMetric(tensor, cv::Mat(), cost, o.colour.epsilon, o.colour.scale,
-                                   o.colour.max_anisotropy);
+                                   d.anisotropy);
     hybridSphere(G);
-    d.marchInto(G, d.non_floor_region);
+    d.marchInto(G, w.non_floor_region);
     d.solver->addSourceMask(seeds);
     FastMarchingOptions no;
     no.max_distance = o.max_distance;
@@ -378,14 +443,14 @@ FreeSpace FreeSpaceExtractor::extract(cv::InputArray imageIn) {
   ValleyFinder finder(o.max_distance);
   auto floorFront = [&](const cv::Mat& floor_cost, const cv::Mat& edge_weight, bool to_the_end) {
     cv::Mat G = detail::edgeMetric(tensor, edge_weight, floor_cost, o.colour.epsilon, o.colour.scale,
-                                   o.colour.max_anisotropy);
+                                   d.anisotropy);
     hybridSphere(G);
-    if (!d.body.empty()) {
+    if (!w.body.empty()) {
       const cv::Vec3f eps(static_cast<float>(o.colour.epsilon), 0.0f, static_cast<float>(o.colour.epsilon));
       for (int y = 0; y < G.rows; ++y) {
         cv::Vec3f* g = G.ptr<cv::Vec3f>(y);
-        const uint8_t* body = d.body.ptr<uint8_t>(y);
-        const uint8_t* band = d.body_band.ptr<uint8_t>(y);
+        const uint8_t* body = w.body.ptr<uint8_t>(y);
+        const uint8_t* band = w.body_band.ptr<uint8_t>(y);
         const float* cost = floor_cost.empty() ? nullptr : floor_cost.ptr<float>(y);
         for (int x = 0; x < G.cols; ++x) {
           if (body[x])
@@ -396,8 +461,8 @@ FreeSpace FreeSpaceExtractor::extract(cv::InputArray imageIn) {
       }
     }
     d.marchInto(G, cv::Mat());
-    for (size_t i = 0; i < d.seeds.size(); ++i)
-      if (keep[i]) d.solver->addSourcePixel(d.seeds[i], 0.0);
+    for (size_t i = 0; i < w.seeds.size(); ++i)
+      if (keep[i]) d.solver->addSourcePixel(w.seeds[i], 0.0);
     FastMarchingOptions fo;
     fo.max_distance = o.max_distance;
     finder = ValleyFinder(o.max_distance);
@@ -425,10 +490,10 @@ FreeSpace FreeSpaceExtractor::extract(cv::InputArray imageIn) {
     cv::erode(likelihood, lmin, disc(2));
     edge_weight = 1.0f - (1.0f - static_cast<float>(o.texture_damping)) * cv::min(lmin, 1.0f);
     floor_cost = 1.0f - likelihood;
-    cv::pow(floor_cost * static_cast<float>(d.appearance), 2.0, floor_cost);
+    cv::pow(floor_cost * lambda, 2.0, floor_cost);
   };
   if (d.appearance > 0.0) appearanceCosts(floor_cost, edge_weight);
-  if (d.competing) nonFloorFront(d.above_horizon);
+  if (d.competing) nonFloorFront(w.above_horizon);
   floorFront(floor_cost, edge_weight, d.competing);
   if (d.appearance > 0.0) {
     // GrabCut-like: the floor as the first pass found it, well inside its
@@ -437,15 +502,19 @@ FreeSpace FreeSpaceExtractor::extract(cv::InputArray imageIn) {
     // non-floor one also from what clearly does not look like floor
     // (objects standing on the floor, which no wall connects to).
     cv::Mat first = (out.distance <= 0.5 * out.threshold) & domain;
-    if (d.competing) first &= ~(out.non_floor_distance < out.distance);
+    if (d.competing) {  // won clearly: by more than a quarter of the limit
+      cv::Mat n = out.non_floor_distance.clone();
+      n.setTo(1e6f, n != n);
+      first &= (n - out.distance) > static_cast<float>(0.25 * o.competing_limit);
+    }
     cv::erode(first, first, disc(2));
     d.model.refit(img, first);
     appearanceCosts(floor_cost, edge_weight);
     out.floor_likelihood = likelihood;
     if (d.competing) {
-      cv::Mat unlike = (likelihood < static_cast<float>(o.non_floor_likelihood)) & d.non_floor_region;
+      cv::Mat unlike = (likelihood < static_cast<float>(o.non_floor_likelihood)) & w.non_floor_region;
       cv::erode(unlike, unlike, disc(2));
-      nonFloorFront(d.above_horizon | unlike);
+      nonFloorFront(w.above_horizon | unlike);
     }
     floorFront(floor_cost, edge_weight, d.competing);
   }
@@ -467,16 +536,30 @@ FreeSpace FreeSpaceExtractor::extract(cv::InputArray imageIn) {
     }
   }
 
-  cv::Mat mask = (out.distance <= out.threshold) & domain;  // NaN compares false
+  // Back to full resolution: the distances are interpolated (unreached,
+  // NaN, as far), so the outline falls between working pixels.
+  auto upsample = [&](cv::Mat& m, float unreached) {
+    if (m.empty()) return;
+    cv::Mat f = m.clone();
+    f.setTo(unreached, f != f);
+    if (f.size() != camera.imageSize()) cv::resize(f, f, camera.imageSize(), 0, 0, cv::INTER_LINEAR);
+    m = f;
+  };
+  upsample(out.distance, 1e6f);
+  upsample(out.non_floor_distance, 1e6f);
+  upsample(out.floor_likelihood, 0.0f);
+  const Layout& full = d.full;
+  const cv::Mat& full_domain = full.domain;
+  cv::Mat mask = (out.distance <= out.threshold) & full_domain;
   if (d.competing) mask &= ~(out.non_floor_distance < out.distance);  // the non-floor front came first
-  if (!d.body.empty()) mask &= ~d.body;
+  if (!full.body.empty()) mask &= ~full.body;
 
   if (o.morphology_radius > 0) {
     const cv::Mat k = disc(o.morphology_radius);
     cv::morphologyEx(mask, mask, cv::MORPH_OPEN, k);
     cv::morphologyEx(mask, mask, cv::MORPH_CLOSE, k);
-    mask &= domain;
-    if (!d.body.empty()) mask &= ~d.body;
+    mask &= full_domain;
+    if (!full.body.empty()) mask &= ~full.body;
   }
   // Keep what touches the seed ring: the floor the robot stands on.
   cv::Mat labels;
@@ -486,13 +569,13 @@ FreeSpace FreeSpaceExtractor::extract(cv::InputArray imageIn) {
     for (int x = 0; x < labels.cols; ++x) {
       const int l = labels.at<int>(y, x);
       if (l == 0) continue;
-      if (d.touch_ring.at<uint8_t>(y, x)) touching[l] = 1;
+      if (full.touch_ring.at<uint8_t>(y, x)) touching[l] = 1;
     }
   for (int y = 0; y < labels.rows; ++y)
     for (int x = 0; x < labels.cols; ++x) mask.at<uchar>(y, x) = touching[labels.at<int>(y, x)] ? 255 : 0;
   // Fill small holes (texture, specks); the blind spot is never free.
   {
-    cv::Mat holes = ~mask & domain;
+    cv::Mat holes = ~mask & full_domain;
     const int m = cv::connectedComponents(holes, labels, 4, CV_32S);
     std::vector<int> area(m, 0);
     for (int y = 0; y < labels.rows; ++y)
@@ -502,8 +585,8 @@ FreeSpace FreeSpaceExtractor::extract(cv::InputArray imageIn) {
         const int l = labels.at<int>(y, x);
         if (l > 0 && area[l] < o.min_hole_area) mask.at<uchar>(y, x) = 255;
       }
-    mask &= domain;
-    if (!d.body.empty()) mask &= ~d.body;
+    mask &= full_domain;
+    if (!full.body.empty()) mask &= ~full.body;
   }
   if (o.margin > 0) {  // a safety margin: boundaries are uncertain by about a pixel
     cv::Mat inner;
@@ -518,15 +601,15 @@ FreeSpace FreeSpaceExtractor::extract(cv::InputArray imageIn) {
     cv::Mat outside, near;
     cv::dilate(mask, outside, disc(3));
     cv::dilate(mask, near, disc(1));
-    outside &= ~near & domain;
-    if (!d.body.empty()) outside &= ~d.body;
+    outside &= ~near & full_domain;
+    if (!full.body.empty()) outside &= ~full.body;
     size_t total = 0, decisive = 0;
     for (int y = 0; y < outside.rows; ++y)
       for (int x = 0; x < outside.cols; ++x) {
         if (!outside.at<uint8_t>(y, x)) continue;
         ++total;
         const float f = out.distance.at<float>(y, x), n = out.non_floor_distance.at<float>(y, x);
-        decisive += !(f < INFINITY) || f - n > 0.02f;
+        decisive += !(f < 1e5f) || f - n > 0.02f;
       }
     out.confidence = total ? static_cast<double>(decisive) / total : 1.0;
   }

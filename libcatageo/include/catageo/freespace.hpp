@@ -101,6 +101,10 @@ struct FreeSpaceOptions {
   /// safety where edges are blurred (precision is safety: free space called
   /// on an obstacle is a collision).
   int margin = 1;
+  /// The fronts run on the image scaled by this, distances interpolated
+  /// back to full resolution for the outline; 0 = automatic: the mirror's
+  /// radius at about 160 px (0.56 for the 800x600 samples), never enlarged.
+  double working_scale = 0.0;
 };
 
 /// How the threshold was chosen.
