@@ -16,10 +16,10 @@ target_compile_definitions(catageo_accuracy_tables PRIVATE
   CATAGEO_SAMPLE_DATA="${PROJECT_SOURCE_DIR}/data")
 
 add_executable(catageo_bench_run bench_run.cpp)
-target_link_libraries(catageo_bench_run PRIVATE catageo::catageo opencv_imgcodecs benchmark::benchmark)
+find_package(nlohmann_json 3 REQUIRED)
+target_link_libraries(catageo_bench_run PRIVATE catageo::catageo opencv_imgcodecs nlohmann_json::nlohmann_json)
 target_compile_definitions(catageo_bench_run PRIVATE CATAGEO_SAMPLE_DATA="${PROJECT_SOURCE_DIR}/data")
 
 add_executable(catageo_freespace_tables freespace_tables.cpp)
-find_package(nlohmann_json 3 REQUIRED)
 target_link_libraries(catageo_freespace_tables PRIVATE catageo::catageo opencv_imgcodecs nlohmann_json::nlohmann_json)
 target_compile_definitions(catageo_freespace_tables PRIVATE CATAGEO_SAMPLE_DATA="${PROJECT_SOURCE_DIR}/data")

@@ -7,6 +7,7 @@
 //
 //   build/bench/catageo_bench_eikonal --benchmark_repetitions=5
 #include "accuracy.hpp"
+#include "scikit_fmm.hpp"
 
 #include <catageo/calibration.hpp>
 #include <catageo/eikonal.hpp>
@@ -185,24 +186,6 @@ void BM_SetupSphereGrid(benchmark::State& state) {
   state.counters["vertices"] = static_cast<double>(mesh.vertexCount());
 }
 
-// One scikit-fmm solve (isotropic, first order, 4-neighbour) on an 800x600
-// grid, median of 5, in milliseconds; NaN when it is not installed.
-double scikitFmmMilliseconds() {
-  const char* script =
-      "python3 -c \"import time,numpy as np,skfmm\n"
-      "phi=np.ones((600,800)); phi[300,500]=-1\n"
-      "ts=[]\n"
-      "for i in range(5):\n"
-      "  t=time.perf_counter(); skfmm.distance(phi,order=1); ts.append(time.perf_counter()-t)\n"
-      "print(sorted(ts)[2]*1e3)\" 2>/dev/null";
-  FILE* p = popen(script, "r");
-  if (!p) return NAN;
-  double ms = NAN;
-  if (std::fscanf(p, "%lf", &ms) != 1) ms = NAN;
-  pclose(p);
-  return ms;
-}
-
 }  // namespace
 
 BENCHMARK_CAPTURE(BM_SphereGrid, hyperbolic_whole_800x600, "hyperbolic_800x600.yaml", true)
@@ -236,7 +219,7 @@ int main(int argc, char** argv) {
   std::vector<double> ours;
   for (int i = 0; i < 5; ++i) ours.push_back(c.solver->solve().seconds * 1e3);
   std::sort(ours.begin(), ours.end());
-  const double ms = scikitFmmMilliseconds();
+  const double ms = bench::scikitFmmMilliseconds();
   std::cout << "\ncatageo: sphere-metric solve on the whole 800x600 grid (" << c.mesh.vertexCount()
             << " vertices): " << ours[2] << " ms, " << c.mesh.vertexCount() / ours[2] / 1e3
             << " M vertices/s (median of 5)\n";

@@ -1,71 +1,105 @@
 // SPDX-License-Identifier: GPL-3.0-or-later
 //
-// The whole method on the 800x600 samples, images in, paths out, without
-// writing pictures: per-stage times (free space, Riemannian planner set-up
-// and plan, Euclidean planner set-up and plan).
+// The whole method per frame, as a robot's camera loop runs it: one
+// Navigator per camera (made outside the timing), then per frame free
+// space, the shared CGAL mesh, Riemannian and Euclidean Fast Marching
+// Square and both paths. Medians over repetitions, per stage, beside one
+// isotropic scikit-fmm solve of an 800x600 grid timed in the same run (the
+// issue's yardstick: the whole frame within a third of it).
 //
-//   build/bench/catageo_bench_run --benchmark_repetitions=3
-#include <catageo/calibration.hpp>
-#include <catageo/freespace.hpp>
-#include <catageo/planning.hpp>
+//   build/bench/catageo_bench_run [--repetitions N]
+#include "scikit_fmm.hpp"
 
-#include <benchmark/benchmark.h>
+#include <catageo/calibration.hpp>
+#include <catageo/navigator.hpp>
+
+#include <nlohmann/json.hpp>
 #include <opencv2/imgcodecs.hpp>
 
-#include <chrono>
+#include <algorithm>
+#include <cstdio>
+#include <cstring>
 #include <fstream>
-#include <regex>
+#include <string>
+#include <vector>
 
 using namespace catageo;
 
 namespace {
 
 const std::string kScenes = std::string(CATAGEO_SAMPLE_DATA) + "/scenes/";
-using Clock = std::chrono::steady_clock;
 
-cv::Point2d scenePixel(const UnifiedCamera& cam, const std::string& name, const std::string& key) {
-  std::ifstream in(kScenes + name + ".json");
-  const std::string text((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
-  std::smatch m;
-  std::regex_search(text, m, std::regex("\"" + key + "\": \\[\\s*([-0-9.e]+),\\s*([-0-9.e]+)\\s*\\]"));
-  cv::Vec2d u;
-  cam.project(cv::Vec3d(std::stod(m[1]), std::stod(m[2]), 0.70), u);
-  return {u[0], u[1]};
+double median(std::vector<double> v) {
+  std::sort(v.begin(), v.end());
+  return v.empty() ? 0.0 : v[v.size() / 2];
 }
 
-void BM_Method(benchmark::State& state, const std::string& name) {
-  const UnifiedCamera cam = readCalibration(kScenes + name + ".yaml");
-  const cv::Mat image = cv::imread(kScenes + name + ".png");
-  const cv::Point2d start = scenePixel(cam, name, "start"), goal = scenePixel(cam, name, "goal");
-  double t_free = 0, t_riem = 0, t_eucl = 0;
-  for (auto _ : state) {
-    auto t = Clock::now();
-    const FreeSpace fs = extractFreeSpace(image, cam);
-    t_free += std::chrono::duration<double>(Clock::now() - t).count();
-    t = Clock::now();
-    PlanningOptions ro;
-    ro.metric = PathMetric::Floor;
-    const PlannedPath pr = PathPlanner(fs.mask, cam, ro).plan(start, goal);
-    t_riem += std::chrono::duration<double>(Clock::now() - t).count();
-    t = Clock::now();
-    PlanningOptions eo;
-    eo.metric = PathMetric::Euclidean;
-    const PlannedPath pe = PathPlanner(fs.mask, cam, eo).plan(start, goal);
-    t_eucl += std::chrono::duration<double>(Clock::now() - t).count();
-    benchmark::DoNotOptimize(pr.pixels.data());
-    benchmark::DoNotOptimize(pe.pixels.data());
-  }
-  const double n = static_cast<double>(state.iterations());
-  state.counters["freespace_ms"] = 1e3 * t_free / n;
-  state.counters["fm2_riemannian_ms"] = 1e3 * t_riem / n;
-  state.counters["fm2_euclidean_ms"] = 1e3 * t_eucl / n;
+struct Scene {
+  std::string name, folder;
+};
+
+// The scene's start or goal, in metres in the sphere frame, as a pixel.
+cv::Point2d scenePixel(const UnifiedCamera& cam, const nlohmann::json& j, const char* key) {
+  cv::Vec2d u;
+  cam.project(cv::Vec3d(j[key][0].get<double>(), j[key][1].get<double>(), j["floor_height"].get<double>()), u);
+  return {u[0], u[1]};
 }
 
 }  // namespace
 
-BENCHMARK_CAPTURE(BM_Method, corridor_indoor_hyperbolic, "corridor_indoor_hyperbolic")->Unit(benchmark::kMillisecond);
-BENCHMARK_CAPTURE(BM_Method, crossroads_outdoor_parabolic, "crossroads_outdoor_parabolic")->Unit(benchmark::kMillisecond);
-BENCHMARK_CAPTURE(BM_Method, obstacles_indoor_parabolic, "obstacles_indoor_parabolic")->Unit(benchmark::kMillisecond);
-BENCHMARK_CAPTURE(BM_Method, obstacles_outdoor_hyperbolic, "obstacles_outdoor_hyperbolic")->Unit(benchmark::kMillisecond);
-
-BENCHMARK_MAIN();
+int main(int argc, char** argv) {
+  int repetitions = 15;
+  for (int i = 1; i + 1 < argc; ++i)
+    if (!std::strcmp(argv[i], "--repetitions")) repetitions = std::max(1, std::atoi(argv[i + 1]));
+  const std::vector<Scene> scenes = {{"corridor_indoor_hyperbolic", ""},
+                                     {"crossroads_outdoor_parabolic", ""},
+                                     {"obstacles_indoor_parabolic", ""},
+                                     {"obstacles_outdoor_hyperbolic", ""},
+                                     {"warehouse_1280_hyperbolic", "tuning/"}};
+  std::printf("| scene | size | free space | mesh | Riemannian FM2 | Euclidean FM2 | frame | vertices |\n");
+  std::printf("|---|---|---|---|---|---|---|---|\n");
+  std::vector<double> frame_800;
+  double frame_1280 = 0.0;
+  for (const Scene& s : scenes) {
+    const std::string base = kScenes + s.folder + s.name;
+    std::ifstream in(base + ".json");
+    const nlohmann::json j = nlohmann::json::parse(in);
+    const UnifiedCamera cam = readCalibration(base + ".yaml");
+    cv::Mat image = cv::imread(base + ".png");
+    if (image.empty()) image = cv::imread(base + ".jpg");
+    const cv::Point2d start = scenePixel(cam, j, "start"), goal = scenePixel(cam, j, "goal");
+    NavigatorOptions no;
+    no.riemannian.snap = no.euclidean.snap = true;  // a start or goal just outside a mask is no benchmark failure
+    Navigator nav(cam, no);
+    nav.process(image, start, goal);  // warm up (first-touch page faults)
+    std::vector<double> fs, mesh, riem, eucl, total;
+    size_t vertices = 0;
+    for (int r = 0; r < repetitions; ++r) {
+      const NavigationFrame f = nav.process(image, start, goal);
+      fs.push_back(f.seconds.free_space);
+      mesh.push_back(f.seconds.mesh);
+      riem.push_back(f.seconds.riemannian);
+      eucl.push_back(f.seconds.euclidean);
+      total.push_back(f.seconds.total);
+      vertices = f.space->mesh().vertexCount();
+    }
+    const double t = median(total);
+    if (cam.imageSize() == cv::Size(800, 600)) frame_800.push_back(t);
+    if (cam.imageSize().width == 1280) frame_1280 = t;
+    std::printf("| %s | %dx%d | %.1f ms | %.1f ms | %.1f ms | %.1f ms | **%.1f ms** | %zu |\n", s.name.c_str(),
+                cam.imageSize().width, cam.imageSize().height, 1e3 * median(fs), 1e3 * median(mesh),
+                1e3 * median(riem), 1e3 * median(eucl), 1e3 * t, vertices);
+  }
+  const double ms800 = 1e3 * median(frame_800);
+  std::printf("\nwhole method per 800x600 frame (median of the scenes' medians, %d repetitions): %.1f ms "
+              "(target 33 ms); 1280x1024: %.1f ms (target 90 ms)\n",
+              repetitions, ms800, 1e3 * frame_1280);
+  const double skfmm = bench::scikitFmmMilliseconds();
+  if (std::isnan(skfmm))
+    std::printf("scikit-fmm reference: not installed (pip install scikit-fmm numpy)\n");
+  else
+    std::printf("scikit-fmm reference: isotropic first-order solve on 800x600: %.1f ms (median of 5); "
+                "ratio frame / scikit-fmm = %.2f (target <= 0.33)\n",
+                skfmm, ms800 / skfmm);
+  return 0;
+}

@@ -11,6 +11,7 @@ add_library(catageo SHARED
   src/freespace.cpp
   src/freespace_cues.cpp
   src/planning.cpp
+  src/navigator.cpp
   src/views.cpp
   src/io.cpp
   src/image_header.cpp

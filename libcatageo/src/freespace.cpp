@@ -340,9 +340,10 @@ FreeSpaceExtractor::FreeSpaceExtractor(const UnifiedCamera& camera, const FreeSp
   const bool qi = o.colour_metric == ColourMetric::QuasiInvariant;
   d.appearance = o.appearance_weight >= 0.0 ? o.appearance_weight : (qi ? 0.05 : 0.0);
   d.competing = (o.competing_front >= 0 ? o.competing_front != 0 : qi) && d.work.above > 0;
-  // With quasi-invariants the anisotropy stays within 1 + sqrt(2), where
-  // the lattice's 45-degree triangles are all acute: no split triangles.
-  d.anisotropy = qi && o.colour.max_anisotropy > 0.0 ? std::min(o.colour.max_anisotropy, 1.0 + std::sqrt(2.0))
+  // With quasi-invariants the anisotropy stays within 2.4 < 1 + sqrt(2),
+  // where the lattice's 45-degree triangles are all acute: no split
+  // triangles.
+  d.anisotropy = qi && o.colour.max_anisotropy > 0.0 ? std::min(o.colour.max_anisotropy, 2.4)
                                                      : o.colour.max_anisotropy;
 }
 
@@ -431,8 +432,10 @@ FreeSpace FreeSpaceExtractor::extract(cv::InputArray imageIn) {
     hybridSphere(G);
     d.marchInto(G, w.non_floor_region);
     d.solver->addSourceMask(seeds);
+    // Beyond the limit its value changes nothing: the floor front stops
+    // there too, and wins whatever the non-floor front reaches later.
     FastMarchingOptions no;
-    no.max_distance = o.max_distance;
+    no.max_distance = std::min(o.max_distance, o.competing_limit);
     d.solver->solve(no);
     out.non_floor_distance = d.solver->distance().clone();
   };
@@ -545,8 +548,11 @@ FreeSpace FreeSpaceExtractor::extract(cv::InputArray imageIn) {
     if (f.size() != camera.imageSize()) cv::resize(f, f, camera.imageSize(), 0, 0, cv::INTER_LINEAR);
     m = f;
   };
-  upsample(out.distance, 1e6f);
-  upsample(out.non_floor_distance, 1e6f);
+  // Unreached counts as just beyond where the fronts stopped: interpolating
+  // towards a huge value would move the outline.
+  const float beyond = static_cast<float>(2.0 * (d.competing ? std::min(o.max_distance, o.competing_limit) : o.max_distance));
+  upsample(out.distance, beyond);
+  upsample(out.non_floor_distance, beyond);
   upsample(out.floor_likelihood, 0.0f);
   const Layout& full = d.full;
   const cv::Mat& full_domain = full.domain;
@@ -609,7 +615,7 @@ FreeSpace FreeSpaceExtractor::extract(cv::InputArray imageIn) {
         if (!outside.at<uint8_t>(y, x)) continue;
         ++total;
         const float f = out.distance.at<float>(y, x), n = out.non_floor_distance.at<float>(y, x);
-        decisive += !(f < 1e5f) || f - n > 0.02f;
+        decisive += !(f < beyond) || f - n > 0.02f;
       }
     out.confidence = total ? static_cast<double>(decisive) / total : 1.0;
   }

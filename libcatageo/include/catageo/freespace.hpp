@@ -76,7 +76,7 @@ struct FreeSpaceOptions {
   /// competing_limit / appearance_weight pixels that do not look like
   /// floor) is not free, even where no non-floor front got first: objects
   /// standing alone on the floor.
-  double competing_limit = 0.4;
+  double competing_limit = 0.3;
   /// Median filter [px, odd] before the edges: removes lines thinner than
   /// half of it (grout, grid lines); 0 or 1 = none.
   int median_size = 5;
