@@ -104,7 +104,6 @@ TEST_F(Cli, BadRequests) {
     const char* words;
   };
   for (const Case& c : {Case{" --start -5,10 --goal 213,276", 3, "outside the image"},
-                        Case{" --start 399.5,299.5 --goal 213,276", 3, "blind spot"},
                         Case{" --start 558.8,190.9 --goal 543.1,299.5", 3, "not in the free space"},
                         Case{" --start 10,10 --goal 213,276", 3, "outside the mirror"},
                         Case{" --start 558.8 --goal 213,276", 64, "--start"},

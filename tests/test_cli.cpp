@@ -154,10 +154,10 @@ TEST_F(Cli, UnreachableGoalHasItsOwnExitCode) {
   EXPECT_EQ(r.code, 3);
   EXPECT_NE(r.err.find("goal"), std::string::npos) << r.err;
   EXPECT_FALSE(fs::exists(path("p.json")));
+  // The blind spot is the robot itself: a plan may start there.
   r = run("plan --mask " + kScene + "_label.png --calib " + kScene + ".yaml --start 399.5,299.5 --goal 213,276 -o " +
           path("p.json"));
-  EXPECT_EQ(r.code, 3);
-  EXPECT_NE(r.err.find("blind spot"), std::string::npos) << r.err;
+  EXPECT_EQ(r.code, 0) << r.err;
 }
 
 TEST_F(Cli, ViewsHaveTheRequestedSize) {

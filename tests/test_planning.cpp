@@ -3,6 +3,8 @@
 // Fast Marching Square on the ray-traced samples: paths inside the labelled
 // free space, ending on the goal, and the paper's claim that the Riemannian
 // path keeps more clearance (in metres on the floor) than the Euclidean one.
+#include "accuracy.hpp"
+
 #include <catageo/calibration.hpp>
 #include <catageo/planning.hpp>
 
@@ -55,8 +57,10 @@ TEST_P(PlanningOnSample, PathsAreSafeAndRiemannianKeepsMoreClearance) {
     ASSERT_GT(p.pixels.size(), 10u);
     EXPECT_EQ(p.pixels.front(), start);
     EXPECT_LE(std::hypot(p.pixels.back().x - goal.x, p.pixels.back().y - goal.y), 1.0) << toString(metric);
+    const cv::Mat footprint = cam.robotFootprint();  // free for planning: the robot stands there
     for (const cv::Point2d& q : p.pixels) {
-      ASSERT_GT(label.at<uchar>(cvRound(q.y), cvRound(q.x)), 127) << name << " " << toString(metric) << " at " << q;
+      ASSERT_TRUE(label.at<uchar>(cvRound(q.y), cvRound(q.x)) > 127 || footprint.at<uchar>(cvRound(q.y), cvRound(q.x)))
+          << name << " " << toString(metric) << " at " << q;
     }
     ASSERT_EQ(p.clearance_m.size(), p.pixels.size());
     EXPECT_GT(p.min_clearance_m, 0.0);
@@ -91,8 +95,8 @@ TEST(Planning, BadStartsAndGoalsAreTypedErrors) {
     ADD_FAILURE() << "planned from " << s << " to " << g;
     return PlanningError::Reason::PathFailed;
   };
-  EXPECT_EQ(reasonOf({399.5, 299.5}, goal), PlanningError::Reason::StartNotFree);  // blind spot
-  EXPECT_EQ(reasonOf({-3, 10}, goal), PlanningError::Reason::StartNotFree);        // outside the image
+  EXPECT_NO_THROW(planner.plan({399.5, 299.5}, goal));  // the blind spot is the robot: free
+  EXPECT_EQ(reasonOf({-3, 10}, goal), PlanningError::Reason::StartNotFree);  // outside the image
   EXPECT_EQ(reasonOf(goal, pixelOf(cam, {1.2, 0.0, 0.7})), PlanningError::Reason::GoalNotFree);  // in the box
   // Snapping moves a start inside an obstacle to the nearest free point.
   PlanningOptions o;
@@ -185,4 +189,116 @@ TEST(Planning, PlannersShareOneMeshAndTheDefaultIsTheFloorMetric) {
   CameraParameters p = cam.parameters();
   p.floor_height = 0.0;
   EXPECT_EQ(PathPlanner(label, UnifiedCamera(p)).metric(), PathMetric::Sphere);
+}
+
+TEST(PlanningFromTheRobot, StartsAtTheRobotAndMeasuresClearanceToObstaclesOnly) {
+  const std::string name = "obstacles_indoor_parabolic";
+  const UnifiedCamera cam = readCalibration(kScenes + name + ".yaml");
+  const cv::Mat label = cv::imread(kScenes + name + "_label.png", cv::IMREAD_GRAYSCALE);
+  const FloorPlane floor = FloorPlane::of(cam, 10.0);
+  const cv::Point2d robot = robotPixel(cam, floor);
+  EXPECT_LT(cv::norm(robot - cam.principalPoint()), 1e-9);  // the floor below the viewpoint
+  const cv::Point2d goal = pixelOf(cam, scenePoint(name, "goal"));
+  const PlannedPath p = planPath(label, cam, robot, goal);
+  ASSERT_GT(p.pixels.size(), 10u);
+  EXPECT_EQ(p.pixels.front(), robot);
+  // At the robot the clearance is the distance to the nearest obstacle of
+  // the scene's JSON (the box over x 0.9..1.5, y -0.4..0.5: 0.9 m; the
+  // pillars are 1.33 and 2.2 m away, the walls 3.5 m), not 0 at the blind
+  // spot's edge.
+  EXPECT_NEAR(p.clearance_m.front(), 0.9, 0.05);
+  EXPECT_GT(p.min_clearance_m, 0.25);
+}
+
+TEST(PlanningFromTheRobot, PathsForControllersInTheRobotFrame) {
+  const std::string name = "obstacles_indoor_parabolic";
+  const UnifiedCamera cam = readCalibration(kScenes + name + ".yaml");
+  const cv::Mat label = cv::imread(kScenes + name + "_label.png", cv::IMREAD_GRAYSCALE);
+  const FloorPlane floor = FloorPlane::of(cam, 10.0);
+  const RobotFrame frame = RobotFrame::of(cam, floor);
+  const cv::Vec3d start_s = scenePoint(name, "start"), goal_s = scenePoint(name, "goal");
+  PlanningOptions o;
+  o.step_m = 0.05;
+  o.max_speed = 0.8;
+  const PlannedPath p = planPath(label, cam, pixelOf(cam, start_s), pixelOf(cam, goal_s), o);
+  ASSERT_GT(p.path_m.size(), 20u);
+  ASSERT_EQ(p.poses.size(), p.path_m.size());
+  ASSERT_EQ(p.s_m.size(), p.path_m.size());
+  ASSERT_EQ(p.velocity_mps.size(), p.path_m.size());
+  // The ends in the robot frame, from the scene's own metres.
+  const cv::Vec3d a = frame.toRobot(start_s), b = frame.toRobot(goal_s);
+  EXPECT_LT(cv::norm(p.path_m.front() - cv::Vec2d(a[0], a[1])), 1e-6);
+  EXPECT_LT(cv::norm(p.path_m.back() - cv::Vec2d(b[0], b[1])), 0.02);
+  for (size_t i = 1; i < p.path_m.size(); ++i) {
+    const double step = cv::norm(p.path_m[i] - p.path_m[i - 1]);
+    EXPECT_LE(step, 0.05 + 1e-9) << i;
+    if (i + 1 < p.path_m.size()) {
+      EXPECT_GT(step, 0.04) << i;  // chords of 5 cm of path
+      const cv::Vec2d dir = p.path_m[i + 1] - p.path_m[i];
+      EXPECT_NEAR(p.poses[i][2], std::atan2(dir[1], dir[0]), 1e-9);
+    }
+    EXPECT_NEAR(p.s_m[i] - p.s_m[i - 1], 0.05, i + 1 == p.path_m.size() ? 0.05 : 1e-9);
+  }
+  EXPECT_NEAR(p.s_m.back(), p.length_m, 0.02 * p.length_m);
+  // Speed in m/s: the top speed times W, W from the floor clearance
+  // saturated at 1 m.
+  EXPECT_EQ(p.saturation_m, 1.0);
+  for (size_t i = 0; i < p.path_m.size(); ++i) {
+    const double w = std::clamp(p.clearance_along_m[i] / 1.0, 0.05, 1.0);
+    EXPECT_NEAR(p.velocity_mps[i], 0.8 * w, 1e-9) << i;
+  }
+}
+
+TEST(PlanningFromTheRobot, PointsBeyondTheFloorHorizonAreSaidSo) {
+  const std::string name = "obstacles_indoor_parabolic";
+  const UnifiedCamera cam = readCalibration(kScenes + name + ".yaml");
+  const cv::Mat domain = cam.domainMask();
+  const PathPlanner planner(domain, cam);
+  const cv::Point2d beyond(cam.principalPoint().x + 270.0, cam.principalPoint().y);  // above the horizon (250 px)
+  try {
+    planner.plan(beyond, pixelOf(cam, scenePoint(name, "goal")));
+    FAIL();
+  } catch (const PlanningError& e) {
+    EXPECT_EQ(e.reason(), PlanningError::Reason::BeyondHorizon);
+    EXPECT_NE(std::string(e.what()).find("beyond the floor horizon"), std::string::npos) << e.what();
+  }
+}
+
+TEST(Backtracking, PureGeodesicsAcrossTheMirrorFollowTheGreatCircle) {
+  // Speed 1 everywhere (min_speed 1): the path is the sphere geodesic, the
+  // great circle, on both sample mirrors; the robot's footprint is free.
+  // Within a pixel on a mesh of 1.5 px edges (the error grows with the
+  // edge length: 1.2 px at 2 px, about 4 px at the default 6 px).
+  for (const char* calib : {"hyperbolic_800x600.yaml", "parabolic_800x600.yaml"}) {
+    const UnifiedCamera cam = readCalibration(std::string(CATAGEO_SAMPLE_DATA) + "/calib/" + calib);
+    PlanningOptions o;
+    o.metric = PathMetric::Sphere;
+    o.min_speed = 1.0;
+    o.mesh.max_edge = 1.5;
+    const PathPlanner planner(cam.domainMask(), cam, o);
+    for (const auto& [s, g] : {std::pair<cv::Point2d, cv::Point2d>{{250, 300}, {550, 300}},
+                               {{300, 200}, {520, 420}}, {{480, 180}, {300, 380}}}) {
+      const PlannedPath p = planner.plan(s, g);
+      EXPECT_LE(accuracy::greatCircleDeviation(cam, g, s, p.pixels), 1.0) << calib << " " << s << " " << g;
+    }
+  }
+}
+
+TEST(Backtracking, AShortestPathHugsAnObstacleInItsWay) {
+  // An obstacle disc right on the straight route: the geodesic wraps it,
+  // sliding along its outline, and still reaches the goal.
+  const UnifiedCamera cam = readCalibration(std::string(CATAGEO_SAMPLE_DATA) + "/calib/hyperbolic_800x600.yaml");
+  cv::Mat mask = cam.domainMask();
+  cv::circle(mask, {400, 170}, 40, cv::Scalar(0), -1);
+  PlanningOptions o;
+  o.metric = PathMetric::Sphere;
+  o.min_speed = 1.0;
+  const PathPlanner planner(mask, cam, o);
+  for (const auto& [s, g] : {std::pair<cv::Point2d, cv::Point2d>{{330, 170}, {470, 170}}, {{400, 100}, {400, 240}}}) {
+    const PlannedPath p = planner.plan(s, g);
+    ASSERT_GT(p.pixels.size(), 10u);
+    EXPECT_LT(cv::norm(p.pixels.back() - g), 1.0);
+    for (const cv::Point2d& q : p.pixels) EXPECT_GE(std::hypot(q.x - 400, q.y - 170), 40.0 - 1.5) << q;
+    EXPECT_GT(p.length_rad, sphereAngle(cam, s, g));  // around, so longer than the great circle
+  }
 }

@@ -10,6 +10,7 @@
 #include <cmath>
 #include <limits>
 #include <sstream>
+#include <vector>
 
 namespace catageo {
 namespace {
@@ -345,6 +346,38 @@ cv::Mat UnifiedCamera::footprintMask() const {
   return mask;
 }
 
+double UnifiedCamera::footprintCoreRadius() const {
+  if (p_.body_mask.empty()) return p_.blind_radius;
+  const cv::Mat footprint = footprintMask();
+  const int rmax = static_cast<int>(std::ceil(effectiveRimRadius()));
+  std::vector<int> all(rmax + 2, 0), on(rmax + 2, 0);
+  for (int y = 0; y < footprint.rows; ++y)
+    for (int x = 0; x < footprint.cols; ++x) {
+      const int r = static_cast<int>(radius(cv::Point2d(x, y)));
+      if (r > rmax) continue;
+      ++all[r];
+      on[r] += footprint.at<uchar>(y, x) != 0;
+    }
+  double core = p_.blind_radius;
+  for (int r = static_cast<int>(p_.blind_radius) + 1; r <= rmax; ++r) {
+    if (all[r] > 0 && on[r] < 0.25 * all[r]) break;
+    core = r;
+  }
+  return core;
+}
+
+cv::Mat UnifiedCamera::robotFootprint() const {
+  cv::Mat mask = footprintMask();
+  if (p_.body_mask.empty()) return mask;
+  const double core = footprintCoreRadius() + 1.0;
+  for (int y = 0; y < mask.rows; ++y) {
+    uchar* row = mask.ptr<uchar>(y);
+    for (int x = 0; x < mask.cols; ++x)
+      if (row[x] && radius(cv::Point2d(x, y)) > core) row[x] = 0;
+  }
+  return mask;
+}
+
 FloorPlane FloorPlane::of(const UnifiedCamera& camera, double max_radius) {
   const double h = camera.parameters().floor_height;
   if (!(h > 0.0))
@@ -400,6 +433,12 @@ bool pixelToRobot(const UnifiedCamera& camera, const FloorPlane& floor, const cv
   const cv::Vec3d r = RobotFrame::of(camera, floor).toRobot(X);
   xy = cv::Vec2d(r[0], r[1]);
   return true;
+}
+
+cv::Point2d robotPixel(const UnifiedCamera& camera, const FloorPlane& floor) {
+  cv::Vec2d u;
+  if (!camera.project(floor.normal, u)) return camera.principalPoint();
+  return {u[0], u[1]};
 }
 
 bool robotToPixel(const UnifiedCamera& camera, const FloorPlane& floor, const cv::Vec2d& xy, cv::Vec2d& u) {

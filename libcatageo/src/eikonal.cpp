@@ -691,6 +691,52 @@ std::vector<cv::Point2d> FastMarching::backtrack(const cv::Point2d& start,
     path.push_back(X[v]);
   };
 
+  // One step of h along the mesh boundary edge nearest to p, in the sense
+  // the descent k points to; q inside the mesh, its direction kq and triangle.
+  auto slide = [&](const cv::Point2d& p, int tri_p, const cv::Vec2d& k, double h, cv::Point2d& q, cv::Vec2d& kq,
+                   int& tq) {
+    if (tri_p < 0) return false;
+    double best = kInf;
+    cv::Vec2d tangent;
+    cv::Point2d foot;
+    // Boundary edges of the triangles around p's triangle.
+    for (int c = 0; c < 3; ++c) {
+      const int v = T[tri_p][c];
+      for (const int* it = d.mesh().incidentBegin(v); it != d.mesh().incidentEnd(v); ++it)
+        for (int e = 0; e < 3; ++e) {
+          if (d.mesh().neighbour(*it, e) >= 0) continue;
+          const cv::Point2d a = X[T[*it][e]], b = X[T[*it][(e + 1) % 3]];
+          const cv::Point2d ab = b - a;
+          const double len2 = ab.dot(ab);
+          if (!(len2 > 0.0)) continue;
+          const double t = std::clamp((p - a).dot(ab) / len2, 0.0, 1.0);
+          const cv::Point2d f = a + ab * t;
+          const double dist = std::hypot(p.x - f.x, p.y - f.y);
+          if (dist < best) {
+            best = dist;
+            tangent = cv::Vec2d(ab.x, ab.y) * (1.0 / std::sqrt(len2));
+            foot = f;
+          }
+        }
+    }
+    if (!(best < 2.0 * h + 1.0)) return false;  // not at the boundary: some other failure
+    const double along = k.dot(tangent);
+    if (std::abs(along) < 0.05) return false;  // straight into the boundary: a dead end
+    if (along < 0.0) tangent = -tangent;
+    for (double step = h; step > 1e-3; step *= 0.5) {
+      // From the boundary point, a step along the edge and a hair inside.
+      const cv::Point2d c = foot + cv::Point2d(tangent[0], tangent[1]) * step;
+      const MeshLocation loc = d.mesh().locate(c);
+      if (!loc.inside()) continue;
+      q = c;
+      tq = loc.triangle;
+      int t2;
+      if (!direction(q, kq, t2)) kq = tangent;
+      return true;
+    }
+    return false;
+  };
+
   std::ostringstream where;
   where << "(" << start.x << ", " << start.y << ")";
   std::vector<cv::Point2d> path{start};
@@ -748,6 +794,19 @@ std::vector<cv::Point2d> FastMarching::backtrack(const cv::Point2d& start,
           finish(path, nearPointSource(next, loc.triangle) ? -1 : loc.triangle);
           return path;
         }
+      }
+    }
+    if (!ok) {
+      // A shortest path hugs the boundary where an obstacle is in its way:
+      // the descent points out of the mesh, so slide along the boundary.
+      cv::Point2d q;
+      cv::Vec2d kq;
+      int tq = -1;
+      if (slide(p, tri, k1, o.step, q, kq, tq)) {
+        ok = true;
+        next = q;
+        k1 = kq;
+        tri = tq;
       }
     }
     if (!ok)

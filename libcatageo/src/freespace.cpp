@@ -225,25 +225,9 @@ struct Layout {
       const double support = 3.0 * o.colour.tensor.gradient_sigma + 2.0 * o.colour.tensor.integration_sigma + 1.0;
       cv::dilate(body, body_band, disc(static_cast<int>(std::ceil(support))));
     }
-    // The body's core: the radii about the principal point where it covers
-    // a good part of the circle (the chassis, not the struts that run to
-    // the rim). Seeds lie around the footprint within it.
-    double core = p.blind_radius;
-    if (camera.hasBodyMask()) {
-      const int rmax = static_cast<int>(std::ceil(camera.effectiveRimRadius()));
-      std::vector<int> all(rmax + 2, 0), on(rmax + 2, 0);
-      for (int y = 0; y < footprint.rows; ++y)
-        for (int x = 0; x < footprint.cols; ++x) {
-          const int r = static_cast<int>(camera.radius({double(x), double(y)}));
-          if (r > rmax) continue;
-          ++all[r];
-          on[r] += footprint.at<uint8_t>(y, x) != 0;
-        }
-      for (int r = static_cast<int>(p.blind_radius) + 1; r <= rmax; ++r) {
-        if (all[r] > 0 && on[r] < 0.25 * all[r]) break;
-        core = r;
-      }
-    }
+    // Seeds lie around the footprint within its core (the chassis, not the
+    // struts that run to the rim).
+    const double core = camera.footprintCoreRadius();
     // The ring starts two (full-resolution) pixels out: the outline's pixels
     // mix the body's colour with the floor's.
     const int margin = std::max(1, static_cast<int>(std::ceil(o.seed_margin * px)));

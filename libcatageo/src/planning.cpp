@@ -101,10 +101,16 @@ struct FreeSpaceMesh::Impl {
       if (m == PathMetric::Floor && !has_floor)
         throw DataError("calibration", "floor_height", "missing: the floor metric needs the viewpoint's height");
       auto fm = std::make_unique<FastMarching>(mesh, metricOf(m));
+      // The boundary where the metric is defined (for the floor: what lies
+      // on the floor); with none of it, nothing to keep clear of.
       FastMarching f1(*fm);
       f1.addBoundarySources();
-      f1.solve();
-      p.clearance = f1.distances();
+      try {
+        f1.solve();
+        p.clearance = f1.distances();
+      } catch (const InvalidArgument&) {
+        p.clearance.assign(mesh.vertexCount(), std::numeric_limits<double>::infinity());
+      }
       p.solver = std::move(fm);
       std::vector<std::array<double, 2>> plane;
       std::vector<std::array<double, 3>> rays;
@@ -149,8 +155,13 @@ FreeSpaceMesh::FreeSpaceMesh(cv::InputArray free_mask, const UnifiedCamera& came
   if (m.empty() || m.type() != CV_8U) throw DataError("mask", "", "the free-space mask must be CV_8U");
   if (m.size() != camera.imageSize())
     throw DataError("mask", "", "the mask size differs from the calibration's image size");
-  const cv::Mat free = (m != 0) & camera.domainMask();
-  if (cv::countNonZero(free) == 0) throw PlanningError(PlanningError::Reason::EmptyFreeSpace, "the free space is empty");
+  // The robot's own footprint is free: the robot stands there, and a plan
+  // from the robot starts inside it. Clearance is measured to the outline
+  // of the whole, so never to the footprint.
+  const cv::Mat footprint = camera.robotFootprint();
+  if (cv::countNonZero((m != 0) & camera.domainMask()) == 0)
+    throw PlanningError(PlanningError::Reason::EmptyFreeSpace, "the free space is empty");
+  const cv::Mat free = ((m != 0) & camera.domainMask()) | footprint;
   try {
     impl_->mesh = meshFromMask(free, options);
   } catch (const SizeLimitError&) {
@@ -205,6 +216,7 @@ struct PathPlanner::Impl {
   const std::vector<double>* f1_floor = nullptr;  // metres, null without floor
   std::unique_ptr<FastMarching> f2;  // set up in G with speed W; plan() copies it
   double saturation = 0.0;
+  bool uses_saturation_m = false;
   double setup_seconds = 0.0;
 
   const UnifiedCamera& camera() const { return space->camera(); }
@@ -232,8 +244,12 @@ struct PathPlanner::Impl {
     const cv::Size s = camera().imageSize();
     if (!(p.x >= 0 && p.y >= 0 && p.x <= s.width - 1.0 && p.y <= s.height - 1.0) && !options.snap)
       throw PlanningError(reason, what + " is outside the image");
-    if (camera().radius(p) <= camera().parameters().blind_radius && !options.snap)
-      throw PlanningError(reason, what + " is in the central blind spot");
+    if (metric == PathMetric::Floor && !options.snap) {
+      cv::Vec3d X;
+      if (!floorPoint(camera(), FloorPlane::of(camera(), space->floorRadius()), {p.x, p.y}, X))
+        throw PlanningError(PlanningError::Reason::BeyondHorizon,
+                            what + " is beyond the floor horizon: the floor metric is undefined there");
+    }
     const MeshLocation loc = mesh().locate(p);
     if (loc.inside()) return p;
     if (options.snap) return snap(p);
@@ -263,7 +279,12 @@ PathPlanner::PathPlanner(std::shared_ptr<const FreeSpaceMesh> space, const Plann
   // F1: the distance from the free-space boundary.
   d.f1 = &d.space->clearance(d.metric);
   if (d.space->hasFloor()) d.f1_floor = &d.space->clearance(PathMetric::Floor);
-  d.saturation = o.saturation > 0.0 ? o.saturation : sampleMax(*d.f1);
+  if (!(o.saturation_m >= 0.0) || !std::isfinite(o.saturation_m))
+    throw InvalidArgument("planning: saturation_m must be >= 0 m (0 = saturation)");
+  if (!(o.max_speed > 0.0) || !std::isfinite(o.max_speed)) throw InvalidArgument("planning: max_speed must be > 0 m/s");
+  if (!(o.step_m > 0.0) || !std::isfinite(o.step_m)) throw InvalidArgument("planning: step_m must be > 0 m");
+  d.uses_saturation_m = d.metric == PathMetric::Floor && o.saturation_m > 0.0;
+  d.saturation = d.uses_saturation_m ? o.saturation_m : o.saturation > 0.0 ? o.saturation : sampleMax(*d.f1);
   if (!(d.saturation > 0.0))
     throw PlanningError(PlanningError::Reason::EmptyFreeSpace, "the free space has no interior");
 
@@ -294,6 +315,52 @@ cv::Mat PathPlanner::floorClearanceMap() const {
   if (!impl_->f1_floor) return {};
   return impl_->mesh().rasterize(*impl_->f1_floor, impl_->camera().imageSize());
 }
+
+namespace {
+
+// The path in the robot frame, resampled every step_m metres of floor,
+// with poses, clearance and speed at each sample.
+template <class Impl, class SpeedOf>
+void resampleForControllers(PlannedPath& out, const Impl& d, const FloorPlane& floor, SpeedOf speedOf) {
+  const UnifiedCamera& cam = d.camera();
+  const RobotFrame frame = RobotFrame::of(cam, floor);
+  // The path's points with a floor point, and their distance along it.
+  std::vector<cv::Point2d> px;
+  std::vector<cv::Vec2d> xy;
+  std::vector<double> s;
+  for (size_t i = 0; i < out.pixels.size(); ++i) {
+    if (!std::isfinite(out.floor[i][0])) continue;
+    const cv::Vec3d r = frame.toRobot(out.floor[i]);
+    const cv::Vec2d q(r[0], r[1]);
+    s.push_back(xy.empty() ? 0.0 : s.back() + cv::norm(q - xy.back()));
+    xy.push_back(q);
+    px.push_back(out.pixels[i]);
+  }
+  if (xy.size() < 2) return;
+  const double total = s.back(), step = d.options.step_m;
+  const int n = std::max(1, static_cast<int>(std::ceil(total / step - 1e-9)));
+  size_t k = 0;
+  for (int i = 0; i <= n; ++i) {
+    const double si = std::min(total, i * step);
+    while (k + 2 < s.size() && s[k + 1] < si) ++k;
+    const double span = s[k + 1] - s[k];
+    const double t = span > 0.0 ? std::clamp((si - s[k]) / span, 0.0, 1.0) : 0.0;
+    out.path_m.push_back(xy[k] + (xy[k + 1] - xy[k]) * t);
+    const cv::Point2d p = px[k] + (px[k + 1] - px[k]) * t;
+    out.s_m.push_back(si);
+    const double c_m = d.space->clearanceAt(p, PathMetric::Floor);
+    out.clearance_along_m.push_back(c_m);
+    out.velocity_mps.push_back(d.options.max_speed * speedOf(d.space->clearanceAt(p, d.metric)));
+  }
+  for (size_t i = 0; i < out.path_m.size(); ++i) {
+    const cv::Vec2d a = out.path_m[i > 0 && i + 1 == out.path_m.size() ? i - 1 : i];
+    const cv::Vec2d b = out.path_m[i > 0 && i + 1 == out.path_m.size() ? i : i + 1];
+    const double yaw = out.path_m.size() > 1 ? std::atan2(b[1] - a[1], b[0] - a[0]) : 0.0;
+    out.poses.emplace_back(out.path_m[i][0], out.path_m[i][1], yaw);
+  }
+}
+
+}  // namespace
 
 PlannedPath PathPlanner::plan(const cv::Point2d& startIn, const cv::Point2d& goalIn,
                               cv::OutputArray potential) const {
@@ -363,8 +430,12 @@ PlannedPath PathPlanner::plan(const cv::Point2d& startIn, const cv::Point2d& goa
   };
   along(d.metric, out.clearance, out.min_clearance, out.mean_clearance);
   if (d.f1_floor) along(PathMetric::Floor, out.clearance_m, out.min_clearance_m, out.mean_clearance_m);
-  for (double c : out.clearance)
-    out.speed.push_back(std::isfinite(c) ? std::clamp(c / d.saturation, d.options.min_speed, 1.0) : d.options.min_speed);
+  auto speedOf = [&](double c) {
+    return std::isfinite(c) ? std::clamp(c / d.saturation, d.options.min_speed, 1.0) : d.options.min_speed;
+  };
+  for (double c : out.clearance) out.speed.push_back(speedOf(c));
+  if (d.uses_saturation_m) out.saturation_m = d.saturation;
+  if (has_floor) resampleForControllers(out, d, floor, speedOf);
   out.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   return out;
 }

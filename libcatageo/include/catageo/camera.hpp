@@ -145,6 +145,14 @@ class CATAGEO_EXPORT UnifiedCamera {
   /// (CV_8U, 255 = footprint), within the image.
   cv::Mat footprintMask() const;
   bool hasBodyMask() const noexcept { return !p_.body_mask.empty(); }
+  /// The radius [px] about the principal point out to which the footprint
+  /// covers at least a quarter of each circle: the robot's chassis, not the
+  /// struts or cables that run on to the rim. The blind radius without a
+  /// body mask.
+  double footprintCoreRadius() const;
+  /// The robot's own place on the floor, as planning sees it: the blind
+  /// spot and the body mask within footprintCoreRadius() (CV_8U, 255).
+  cv::Mat robotFootprint() const;
 
  private:
   void distort(const cv::Vec2d& m, cv::Vec2d& md, cv::Matx22d* dmd_dm) const;
@@ -193,6 +201,11 @@ struct CATAGEO_EXPORT RobotFrame {
 /// where floorPoint() is.
 CATAGEO_EXPORT bool pixelToRobot(const UnifiedCamera& camera, const FloorPlane& floor, const cv::Vec2d& u,
                                  cv::Vec2d& xy);
+
+/// The pixel of the robot itself: where the floor point below the viewpoint
+/// (the robot frame's origin) is seen, inside the blind spot. Plans start
+/// there to start from the robot.
+CATAGEO_EXPORT cv::Point2d robotPixel(const UnifiedCamera& camera, const FloorPlane& floor = FloorPlane{});
 
 /// The pixel where floor point (x, y) of the robot frame is seen; false
 /// where the camera does not see it (beyond the horizon or behind).

@@ -43,12 +43,22 @@ CATAGEO_EXPORT const char* toString(PathMetric metric);
 
 struct PlanningOptions {
   PathMetric metric = PathMetric::Riemannian;
-  /// F1_sat, in the metric's units (rad, m or px): beyond it the robot stops
-  /// caring about obstacles. 0 = the largest F1, so that the speed grows all
-  /// the way to the medial axis.
+  /// F1_sat in metres on the floor: beyond this clearance the robot stops
+  /// caring about obstacles. Used by the floor metric (the Riemannian
+  /// planner of a camera with floor_height); 0 = `saturation`.
+  double saturation_m = 1.0;
+  /// F1_sat in the metric's units (rad, m or px), when saturation_m does
+  /// not apply: 0 = the largest F1, so that the speed grows all the way to
+  /// the medial axis (the paper's choice, and the Euclidean planner's).
   double saturation = 0.0;
-  /// w_min, the floor of the speed in (0, 1]: keeps narrow passages reachable.
+  /// w_min, the floor of the speed W in (0, 1]: a narrow passage (F1 near
+  /// 0) is crawled through at min_speed times the top speed rather than
+  /// closed. Documented default: 5 %.
   double min_speed = 0.05;
+  /// The robot's top speed [m/s]: the velocity profile is max_speed * W.
+  double max_speed = 1.0;
+  /// Spacing of the resampled path for controllers (path_m, poses) [m].
+  double step_m = 0.05;
   /// The CGAL mesh of the free space (when the planner meshes it itself).
   CdtOptions mesh = defaultMeshOptions();
   /// Snap a start or goal outside the free space to the nearest free point
@@ -72,10 +82,11 @@ class CATAGEO_EXPORT PlanningError : public Error {
  public:
   enum class Reason {
     EmptyFreeSpace,  ///< nothing to plan in
-    StartNotFree,    ///< the start is outside the image, mirror or free space, or in the blind spot
+    StartNotFree,    ///< the start is outside the image, mirror or free space (the robot's footprint is free)
     GoalNotFree,     ///< the same for the goal
     NotConnected,    ///< start and goal lie in different parts of the free space
-    PathFailed       ///< backtracking did not reach the goal
+    PathFailed,      ///< backtracking did not reach the goal
+    BeyondHorizon    ///< a start or goal beyond the floor's horizon: the floor metric is undefined there
   };
   PlanningError(Reason reason, const std::string& what);
   Reason reason() const noexcept { return reason_; }
@@ -100,7 +111,17 @@ struct PlannedPath {
   double min_clearance_m = std::numeric_limits<double>::quiet_NaN();
   double mean_clearance_m = std::numeric_limits<double>::quiet_NaN();
   std::vector<double> speed;            ///< safe velocity profile W in [min_speed, 1]
-  double saturation = 0.0;              ///< F1_sat used
+  double saturation = 0.0;              ///< F1_sat used, in the metric's units
+  double saturation_m = std::numeric_limits<double>::quiet_NaN();  ///< F1_sat [m] when saturation_m applied
+
+  /// For a controller (empty without floor_height): the path resampled
+  /// every step_m metres in the robot frame (RobotFrame), from the start to
+  /// the goal, with at each point its distance along the path [m], the
+  /// heading yaw [rad] of the robot frame (counter-clockwise from x), the
+  /// clearance [m] and the safe speed [m/s] (max_speed * W).
+  std::vector<cv::Vec2d> path_m;
+  std::vector<cv::Vec3d> poses;         ///< (x, y, yaw)
+  std::vector<double> s_m, clearance_along_m, velocity_mps;
   double seconds = 0.0;                 ///< F2, backtracking and evaluation
 };
 
