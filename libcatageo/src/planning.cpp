@@ -244,16 +244,17 @@ struct PathPlanner::Impl {
     const cv::Size s = camera().imageSize();
     if (!(p.x >= 0 && p.y >= 0 && p.x <= s.width - 1.0 && p.y <= s.height - 1.0) && !options.snap)
       throw PlanningError(reason, what + " is outside the image");
+    const MeshLocation loc = mesh().locate(p);
+    if (!loc.inside() && !options.snap && !camera().inMirror(p))
+      throw PlanningError(reason, what + " is outside the mirror");
     if (metric == PathMetric::Floor && !options.snap) {
       cv::Vec3d X;
       if (!floorPoint(camera(), FloorPlane::of(camera(), space->floorRadius()), {p.x, p.y}, X))
         throw PlanningError(PlanningError::Reason::BeyondHorizon,
                             what + " is beyond the floor horizon: the floor metric is undefined there");
     }
-    const MeshLocation loc = mesh().locate(p);
     if (loc.inside()) return p;
     if (options.snap) return snap(p);
-    if (!camera().inMirror(p)) throw PlanningError(reason, what + " is outside the mirror");
     throw PlanningError(reason, what + " is not in the free space (an obstacle)");
   }
 };
