@@ -15,6 +15,7 @@ endif()
 option(CATAGEO_BUILD_TOOLS "Build the catageo command-line tool" ON)
 option(CATAGEO_BUILD_TESTS "Build the GoogleTest suite" ON)
 option(CATAGEO_BUILD_BENCHMARKS "Build the Google Benchmark programs" OFF)
+option(CATAGEO_BUILD_PYTHON "Build the Python bindings (pybind11) and their tests" OFF)
 option(CATAGEO_BUILD_FUZZERS "Build the libFuzzer targets (clang; the library gets fuzzer, ASan and UBSan instrumentation)" OFF)
 
 set(CMAKE_CXX_STANDARD 17)
@@ -49,6 +50,10 @@ endif()
 if(CATAGEO_BUILD_TESTS)
   enable_testing()
   add_subdirectory(tests)
+endif()
+
+if(CATAGEO_BUILD_PYTHON)
+  add_subdirectory(python)
 endif()
 
 if(CATAGEO_BUILD_BENCHMARKS)

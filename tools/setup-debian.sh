@@ -7,4 +7,5 @@ apt-get update -q
 apt-get install -y -q --no-install-recommends \
   build-essential cmake ninja-build pkg-config python3 \
   libopencv-dev libcgal-dev libeigen3-dev libyaml-cpp-dev libpugixml-dev \
-  libgtest-dev libbenchmark-dev libcli11-dev nlohmann-json3-dev
+  libgtest-dev libbenchmark-dev libcli11-dev nlohmann-json3-dev \
+  pybind11-dev python3-dev python3-numpy python3-pytest

@@ -1,0 +1,305 @@
+// SPDX-License-Identifier: GPL-3.0-or-later
+//
+// catageo/eikonal.hpp: Kimmel-Sethian fast marching and geodesics, and
+// catageo.distance(), the distance map of `catageo distance`.
+#include "bindings.hpp"
+#include "exceptions.hpp"
+#include "ndarray.hpp"
+#include "options.hpp"
+
+#include <catageo/eikonal.hpp>
+#include <catageo/error.hpp>
+
+#include <pybind11/stl.h>
+
+#include <mutex>
+#include <sstream>
+
+namespace catageo::python {
+
+namespace {
+
+PyObject* g_geodesic_error = nullptr;
+
+// catageo.FastMarching: the solver and a mutex. The C++ solver belongs to
+// one thread at a time; Python threads may share the object, so every call
+// takes the mutex, always with the GIL released (a thread waiting for the
+// mutex while holding the GIL would block the solving one forever).
+struct Solver {
+  Solver(const TriangleMesh& mesh, const MetricField& metric) : fm(mesh, metric) {}
+  FastMarching fm;
+  std::mutex mutex;
+};
+
+template <class F>
+auto locked(Solver& s, F f) {
+  py::gil_scoped_release release;
+  std::lock_guard<std::mutex> lock(s.mutex);
+  return f(s.fm);
+}
+
+std::string summaryRepr(const FastMarchingSummary& s) { return "FastMarchingSummary(" + s.briefReport() + ")"; }
+
+MetricField distanceMetric(const UnifiedCamera& camera, const std::string& metric, double floor_radius) {
+  if (metric == "sphere") return MetricField::sphere(camera);
+  if (metric == "euclidean") return MetricField::euclidean();
+  if (metric == "floor") {
+    if (!(camera.parameters().floor_height > 0.0))
+      throw DataError("camera", "floor_height", "missing: the floor metric needs the viewpoint's height");
+    return MetricField::floor(camera, FloorPlane::of(camera, floor_radius));
+  }
+  throw InvalidArgument("distance: metric must be 'sphere', 'floor' or 'euclidean', not '" + metric + "'");
+}
+
+// catageo distance: a grid (or CDT) mesh of the mirror domain, or of the
+// mask's free pixels in it; point sources, or the mask's boundary.
+py::object distanceMap(const UnifiedCamera& camera, const py::object& sources, const std::string& metric_name,
+                       const py::object& mask, const std::optional<double>& max_distance, const std::string& mesh_kind,
+                       double max_edge, double floor_radius, bool return_summary) {
+  const bool has_sources = !sources.is_none(), has_mask = !mask.is_none();
+  if (has_sources == has_mask)
+    throw InvalidArgument("distance: give sources=[(x, y), ...] or mask= (the distance from its boundary), not " +
+                          std::string(has_sources ? "both" : "neither"));
+  if (mesh_kind != "grid" && mesh_kind != "cdt")
+    throw InvalidArgument("distance: mesh must be 'grid' or 'cdt', not '" + mesh_kind + "'");
+  const std::vector<cv::Point2d> points = has_sources ? points2d(sources, "sources") : std::vector<cv::Point2d>{};
+  if (has_sources && points.empty()) throw InvalidArgument("distance: sources is empty");
+  const MatArg mk = optionalMatArg(mask, "mask", maskSpec());
+  const MetricField metric = distanceMetric(camera, metric_name, floor_radius);
+  const cv::Size size = camera.imageSize();
+  if (has_mask && mk.mat.size() != size)
+    throw DataError("mask", "", "the mask is " + std::to_string(mk.mat.cols) + "x" + std::to_string(mk.mat.rows) +
+                                    " but the calibration is " + std::to_string(size.width) + "x" +
+                                    std::to_string(size.height));
+  cv::Mat D;
+  FastMarchingSummary summary;
+  {
+    py::gil_scoped_release release;
+    cv::Mat domain = camera.domainMask();
+    if (has_mask) {
+      domain &= (mk.mat != 0);
+      if (cv::countNonZero(domain) == 0) throw DataError("mask", "", "no free pixel inside the mirror");
+    }
+    TriangleMesh mesh;
+    if (mesh_kind == "grid") {
+      mesh = gridMesh(size, domain);
+    } else {
+      CdtOptions co;
+      co.max_edge = max_edge;
+      mesh = has_mask ? meshFromMask(domain, co) : meshAnnulus(camera, co);
+    }
+    FastMarching fm(mesh, metric);
+    if (has_mask) {
+      fm.addBoundarySources();
+    } else {
+      for (const cv::Point2d& p : points) {
+        if (!mesh.locate(p).inside()) {
+          std::ostringstream s;
+          s << "distance: source (" << p.x << ", " << p.y << ") is outside the mirror domain (blind spot, rim or image)";
+          throw InvalidArgument(s.str());
+        }
+        fm.addSourcePoint(p);
+      }
+    }
+    FastMarchingOptions fo;
+    if (max_distance) fo.max_distance = *max_distance;
+    summary = fm.solve(fo);
+    D = fm.raster(size);
+  }
+  py::array out = arrayFromMat(std::move(D));
+  if (!return_summary) return std::move(out);
+  return py::make_tuple(out, summary);
+}
+
+}  // namespace
+
+void bindEikonal(py::module_& m) {
+  g_geodesic_error = newErrorType(m, "GeodesicError", {errorType()},
+                                    "Backtracking could not reach a source (it started outside the mesh or in an\n"
+                                    "unreached part, left the mesh, or stopped descending).");
+  py::register_exception_translator([](std::exception_ptr p) {
+    try {
+      if (p) std::rethrow_exception(p);
+    } catch (const GeodesicError& e) {
+      raise(g_geodesic_error, e);
+    }
+  });
+
+  py::enum_<StopReason>(m, "StopReason", "Why a solve stopped.")
+      .value("exhausted", StopReason::Exhausted, "every vertex reachable from the sources was accepted")
+      .value("max_distance", StopReason::MaxDistance, "the front passed max_distance")
+      .value("target_reached", StopReason::TargetReached, "the target's triangle was accepted");
+
+  py::class_<FastMarchingOptions>(m, "FastMarchingOptions", "Options of FastMarching.solve (keywords: the fields).")
+      .def(py::init([](double max_distance, std::optional<cv::Point2d> target) {
+             FastMarchingOptions o;
+             o.max_distance = max_distance;
+             o.target = target;
+             return o;
+           }),
+           py::arg("max_distance") = std::numeric_limits<double>::infinity(), py::arg("target") = py::none())
+      .def_readwrite("max_distance", &FastMarchingOptions::max_distance,
+                     "stop once the front passes this distance; beyond it stays inf")
+      .def_readwrite("target", &FastMarchingOptions::target,
+                     "(x, y) or None: stop once the triangle containing it is accepted")
+      .def("__repr__", [](const FastMarchingOptions& o) {
+        std::ostringstream s;
+        s << "FastMarchingOptions(max_distance=" << o.max_distance << ", target=";
+        if (o.target) s << "(" << o.target->x << ", " << o.target->y << ")";
+        else s << "None";
+        s << ")";
+        return s.str();
+      });
+
+  py::class_<FastMarchingSummary>(m, "FastMarchingSummary", "What a solve did.")
+      .def_readonly("vertices", &FastMarchingSummary::vertices, "vertices of the mesh")
+      .def_readonly("accepted", &FastMarchingSummary::accepted, "vertices with a final distance")
+      .def_readonly("unreached", &FastMarchingSummary::unreached,
+                    "vertices left at inf (outside the metric, cut off, or stopped)")
+      .def_readonly("sources", &FastMarchingSummary::sources, "vertices initialised by the sources")
+      .def_readonly("seconds", &FastMarchingSummary::seconds, "wall time of the marching itself")
+      .def_readonly("reason", &FastMarchingSummary::reason, "StopReason")
+      .def("brief_report", &FastMarchingSummary::briefReport, "One line: the figures above.")
+      .def("__repr__", &summaryRepr);
+
+  py::class_<FastMarchingSetup>(m, "FastMarchingSetup", "How a solver was set up on its mesh and metric.")
+      .def_readonly("virtual_triangles", &FastMarchingSetup::virtual_triangles, "triangle updates, after splitting")
+      .def_readonly("obtuse_angles", &FastMarchingSetup::obtuse_angles, "angles obtuse in the metric")
+      .def_readonly("unfolded", &FastMarchingSetup::unfolded, "obtuse angles split by unfolding")
+      .def_readonly("unsplit", &FastMarchingSetup::unsplit, "obtuse angles left to edge updates")
+      .def_readonly("redundant", &FastMarchingSetup::redundant, "updates dropped: split by two finer triangles")
+      .def_readonly("invalid_vertices", &FastMarchingSetup::invalid_vertices, "vertices where the metric is undefined")
+      .def_readonly("seconds", &FastMarchingSetup::seconds, "wall time of the setup")
+      .def("__repr__", [](const FastMarchingSetup& s) {
+        std::ostringstream o;
+        o << "FastMarchingSetup(virtual_triangles=" << s.virtual_triangles << ", obtuse_angles=" << s.obtuse_angles
+          << ", unfolded=" << s.unfolded << ", unsplit=" << s.unsplit << ", redundant=" << s.redundant
+          << ", invalid_vertices=" << s.invalid_vertices << ", seconds=" << s.seconds << ")";
+        return o.str();
+      });
+
+  py::class_<BacktrackOptions>(m, "BacktrackOptions", "Backtracking: a geodesic traced from a point to the sources.")
+      .def(py::init([](double step, size_t max_steps) { return BacktrackOptions{step, max_steps}; }),
+           py::arg("step") = 0.25, py::arg("max_steps") = 200000)
+      .def_readwrite("step", &BacktrackOptions::step, "integration step [px]")
+      .def_readwrite("max_steps", &BacktrackOptions::max_steps, "hard limit; exceeding it is a GeodesicError")
+      .def("__repr__", [](const BacktrackOptions& o) {
+        std::ostringstream s;
+        s << "BacktrackOptions(step=" << o.step << ", max_steps=" << o.max_steps << ")";
+        return s.str();
+      });
+
+  py::class_<Solver> solver(m, "FastMarching",
+                     "Kimmel-Sethian fast marching on a fixed mesh and metric: construct (samples the metric\n"
+                     "and unfolds obtuse angles), add sources, solve, read back. Repeated solves reuse the\n"
+                     "setup. Construction and solve() release the GIL: solvers in different threads run in\n"
+                     "parallel; calls on one solver are serialised.");
+  solver.attr("DEFAULT_SOURCE_RADIUS") = FastMarching::kDefaultSourceRadius;  // [px], of point sources
+  solver
+      .def(py::init([](const TriangleMesh& mesh, const MetricField& metric) {
+             py::gil_scoped_release release;
+             return std::make_unique<Solver>(mesh, metric);
+           }),
+           py::arg("mesh"), py::arg("metric"))
+      .def_property_readonly(
+          "mesh", [](Solver& s) -> const TriangleMesh& { return s.fm.mesh(); }, py::return_value_policy::reference_internal,
+          "The solver's mesh (a copy of the one given).")
+      .def_property_readonly(
+          "setup", [](Solver& s) { return s.fm.setup(); }, "FastMarchingSetup")
+      .def(
+          "clear_sources", [](Solver& s) { locked(s, [](FastMarching& fm) { fm.clearSources(); }); },
+          "Removes all sources and the last solution.")
+      .def(
+          "add_source_vertex",
+          [](Solver& s, int v, double d0) { locked(s, [&](FastMarching& fm) { fm.addSourceVertex(v, d0); }); },
+          py::arg("v"), py::arg("d0") = 0.0, "Vertex v starts at distance d0 >= 0.")
+      .def(
+          "add_source_point",
+          [](Solver& s, const cv::Point2d& p, double radius) {
+            locked(s, [&](FastMarching& fm) { fm.addSourcePoint(p, radius); });
+          },
+          py::arg("p"), py::arg("radius") = FastMarching::kDefaultSourceRadius,
+          "A point source (x, y): the vertices of its triangle, their one-ring and a metric ball\n"
+          "spanning `radius` px start at the metric length of the straight segment from p.\n"
+          "InvalidArgument outside the mesh.")
+      .def(
+          "add_source_polyline",
+          [](Solver& s, ArrayLike polyline) {
+            const PointsArg p = pointsArg(polyline, "polyline", 2);
+            locked(s, [&](FastMarching& fm) { fm.addSourcePolyline(p.mat); });
+          },
+          py::arg("polyline"), "A polyline source (N x 2 points), sampled every half pixel.")
+      .def(
+          "add_boundary_sources", [](Solver& s) { locked(s, [](FastMarching& fm) { fm.addBoundarySources(); }); },
+          "Every boundary vertex starts at 0: the distance transform from the region's boundary.")
+      .def(
+          "solve",
+          [](Solver& s, const py::object& options, const py::kwargs& kwargs) {
+            const FastMarchingOptions o = optionsFrom<FastMarchingOptions>(options, kwargs, "solve");
+            return locked(s, [&](FastMarching& fm) { return fm.solve(o); });
+          },
+          py::arg("options") = py::none(),
+          "Marches from the sources; options as a FastMarchingOptions or keywords (max_distance,\n"
+          "target). Returns a FastMarchingSummary. InvalidArgument without sources. Releases the GIL.")
+      .def(
+          "distances",
+          [](Solver& s) { return arrayFromValues(locked(s, [](FastMarching& fm) { return fm.distances(); })); },
+          "Distance per vertex after solve() (a copy); inf where unreached.")
+      .def(
+          "distance_at",
+          [](Solver& s, ArrayLike p) {
+            return mapPixels<double>(p, "p", [&](const cv::Point2d& q) {
+              std::lock_guard<std::mutex> lock(s.mutex);
+              return s.fm.distanceAt(q);
+            });
+          },
+          py::arg("p"), "The distance interpolated at points (one (x, y) or N x 2); NaN outside or unreached.")
+      .def(
+          "raster",
+          [](Solver& s, cv::Size size) { return arrayFromMat(locked(s, [&](FastMarching& fm) { return fm.raster(size); })); },
+          py::arg("size"), "The distance as an H x W float32 image of size (width, height), NaN where not computed.")
+      .def(
+          "backtrack",
+          [](Solver& s, const cv::Point2d& p, const py::object& options, const py::kwargs& kwargs) {
+            const BacktrackOptions o = optionsFrom<BacktrackOptions>(options, kwargs, "backtrack");
+            return arrayFromPoints(locked(s, [&](FastMarching& fm) { return fm.backtrack(p, o); }));
+          },
+          py::arg("p"), py::arg("options") = py::none(),
+          "The geodesic from p to the nearest source along -G^-1 grad D (Heun's method), as N x 2\n"
+          "points from p to a source. Options as a BacktrackOptions or keywords (step, max_steps).\n"
+          "GeodesicError when it cannot get there. Releases the GIL.");
+
+  m.def(
+      "fast_marching_distance",
+      [](const TriangleMesh& mesh, const MetricField& metric, ArrayLike sources, const py::object& options,
+         bool return_summary, const py::kwargs& kwargs) -> py::object {
+        const std::vector<cv::Point2d> s = points2d(sources, "sources");
+        const FastMarchingOptions o = optionsFrom<FastMarchingOptions>(options, kwargs, "fast_marching_distance");
+        FastMarchingSummary summary;
+        std::vector<double> D;
+        {
+          py::gil_scoped_release release;
+          D = fastMarchingDistance(mesh, metric, s, o, &summary);
+        }
+        py::array out = arrayFromValues(std::move(D));
+        if (!return_summary) return std::move(out);
+        return py::make_tuple(out, summary);
+      },
+      py::arg("mesh"), py::arg("metric"), py::arg("sources"), py::arg("options") = py::none(),
+      py::arg("return_summary") = false,
+      "One-off solve from point sources (N x 2): the distance per vertex, or (distances,\n"
+      "FastMarchingSummary) with return_summary=True. Releases the GIL.");
+
+  m.def("distance", &distanceMap, py::arg("camera"), py::arg("sources") = py::none(), py::arg("metric") = "sphere",
+        py::arg("mask") = py::none(), py::arg("max_distance") = py::none(), py::arg("mesh") = "grid",
+        py::arg("max_edge") = 4.0, py::arg("floor_radius") = 10.0, py::arg("return_summary") = false,
+        "The Riemannian distance map of `catageo distance`: an H x W float32 array of radians\n"
+        "(metric='sphere'), metres ('floor') or pixels ('euclidean'), NaN where nothing was computed.\n"
+        "From point sources [(x, y), ...] in the mirror domain, or, with mask (H x W uint8 or bool,\n"
+        "non-zero = free), from the boundary of the mask's free pixels in it: the distance transform.\n"
+        "mesh: 'grid' (every pixel) or 'cdt' (CGAL, edges up to max_edge px); max_distance stops\n"
+        "the front; floor_radius bounds the floor metric [m]. With return_summary=True returns\n"
+        "(map, FastMarchingSummary). Releases the GIL.");
+}
+
+}  // namespace catageo::python

@@ -1,0 +1,122 @@
+// SPDX-License-Identifier: GPL-3.0-or-later
+//
+// catageo/freespace.hpp: the free space of a colour image.
+#include "bindings.hpp"
+#include "ndarray.hpp"
+
+#include <catageo/freespace.hpp>
+
+#include <sstream>
+
+namespace catageo::python {
+
+namespace {
+
+py::list polylines(const std::vector<std::vector<cv::Point2d>>& p) {
+  return listOfPolylines(std::vector<std::vector<cv::Point2d>>(p));
+}
+
+FreeSpace extract(ArrayLike image, const UnifiedCamera& camera, const py::object& options, const py::kwargs& kwargs,
+                  const char* function) {
+  const MatArg img = matArg(image, "image", imageSpec());
+  const FreeSpaceOptions o = optionsFrom<FreeSpaceOptions>(options, kwargs, function);
+  py::gil_scoped_release release;
+  return extractFreeSpace(img.mat, camera, o);
+}
+
+const char* const kExtractDoc =
+    "The free space of a colour (or grey) image seen by `camera`: a colour structure-tensor\n"
+    "fast-marching front from a ring around the blind spot, thresholded at the first valley of\n"
+    "the colour distance's histogram. image: H x W or H x W x 3|4 (BGR, as OpenCV reads it),\n"
+    "uint8, uint16 or float32, any strides, the calibration's size (else DataError). Options\n"
+    "as a FreeSpaceOptions or its fields' keywords (threshold=..., hybrid_lambda=...).\n"
+    "Returns a FreeSpace. Releases the GIL.";
+
+}  // namespace
+
+void bindFreeSpace(py::module_& m) {
+  py::class_<FreeSpaceOptions>(m, "FreeSpaceOptions", "Options of free_space (keywords: the fields).")
+      .def(py::init([](const py::kwargs& kwargs) {
+        py::object o = py::cast(FreeSpaceOptions{});
+        applyKeywords(o, kwargs, "FreeSpaceOptions");
+        return o.cast<FreeSpaceOptions>();
+      }))
+      .def_readwrite("colour", &FreeSpaceOptions::colour,
+                     "ColourMetricOptions of Gc (default: sigmas 1.5, epsilon 1e-8, scale 1, max_anisotropy 3)")
+      .def_readwrite("hybrid_lambda", &FreeSpaceOptions::hybrid_lambda,
+                     "> 0: the hybrid metric Gs + lambda T instead of Gc (0)")
+      .def_readwrite("seed_margin", &FreeSpaceOptions::seed_margin, "seed ring radius beyond the blind spot [px] (4)")
+      .def_readwrite("threshold", &FreeSpaceOptions::threshold, "Dc threshold; 0 = automatic (0)")
+      .def_readwrite("max_distance", &FreeSpaceOptions::max_distance,
+                     "the front stops here (Dc units); the rest is not free (3)")
+      .def_readwrite("morphology_radius", &FreeSpaceOptions::morphology_radius,
+                     "opening and closing radius [px]; 0 = none (2)")
+      .def_readwrite("min_hole_area", &FreeSpaceOptions::min_hole_area, "smaller holes are filled [px^2] (30)")
+      .def_readwrite("polygon_tolerance", &FreeSpaceOptions::polygon_tolerance,
+                     "simplification of the outlines [px], <= 1 (0.5)")
+      .def("__repr__", [](const FreeSpaceOptions& o) {
+        std::ostringstream s;
+        s << "FreeSpaceOptions(hybrid_lambda=" << o.hybrid_lambda << ", seed_margin=" << o.seed_margin
+          << ", threshold=" << o.threshold << ", max_distance=" << o.max_distance
+          << ", morphology_radius=" << o.morphology_radius << ", min_hole_area=" << o.min_hole_area
+          << ", polygon_tolerance=" << o.polygon_tolerance << ")";
+        return s.str();
+      });
+
+  py::class_<FreeSpace>(m, "FreeSpace", "The free space of one image (mask and distance share the result's memory).")
+      .def_property_readonly(
+          "mask", [](const FreeSpace& f) { return arrayFromMat(f.mask); }, "H x W uint8, 255 = free")
+      .def_property_readonly(
+          "distance", [](const FreeSpace& f) { return arrayFromMat(f.distance); },
+          "H x W float32 colour distance Dc, NaN where not computed")
+      .def_readonly("threshold", &FreeSpace::threshold, "the Dc threshold used")
+      .def_property_readonly(
+          "outlines", [](const FreeSpace& f) { return polylines(f.outlines); },
+          "outer boundaries: a list of N x 2 arrays [px]")
+      .def_property_readonly(
+          "holes", [](const FreeSpace& f) { return polylines(f.holes); },
+          "obstacles inside them: a list of N x 2 arrays [px]")
+      .def_readonly("seconds", &FreeSpace::seconds, "wall time of the extraction")
+      .def("__repr__", [](const FreeSpace& f) {
+        std::ostringstream s;
+        s << "FreeSpace(" << cv::countNonZero(f.mask) << " free pixels, threshold=" << f.threshold << ", "
+          << f.outlines.size() << " outlines, " << f.holes.size() << " holes)";
+        return s.str();
+      });
+
+  m.def(
+      "free_space",
+      [](ArrayLike image, const UnifiedCamera& camera, const py::object& options, const py::kwargs& kwargs) {
+        return extract(image, camera, options, kwargs, "free_space");
+      },
+      py::arg("image"), py::arg("camera"), py::arg("options") = py::none(), kExtractDoc);
+  m.def(
+      "extract_free_space",
+      [](ArrayLike image, const UnifiedCamera& camera, const py::object& options, const py::kwargs& kwargs) {
+        return extract(image, camera, options, kwargs, "extract_free_space");
+      },
+      py::arg("image"), py::arg("camera"), py::arg("options") = py::none(), "free_space under its C++ name.");
+  m.def(
+      "automatic_threshold",
+      [](ArrayLike distance, double max_distance) {
+        const MatArg d = matArg(distance, "distance", floatMapSpec());
+        py::gil_scoped_release release;
+        return automaticThreshold(d.mat, max_distance);
+      },
+      py::arg("distance"), py::arg("max_distance"),
+      "The automatic threshold: the first valley of the histogram of the finite values of Dc\n"
+      "after its main peak.");
+  m.def(
+      "mask_iou",
+      [](ArrayLike a, ArrayLike b, ArrayLike domain) {
+        const MatArg ma = matArg(a, "a", maskSpec()), mb = matArg(b, "b", maskSpec());
+        const MatArg md = optionalMatArg(domain, "domain", maskSpec());
+        py::gil_scoped_release release;
+        if (md.mat.empty()) return maskIoU(ma.mat, mb.mat);
+        return maskIoU(ma.mat, mb.mat, md.mat);
+      },
+      py::arg("a"), py::arg("b"), py::arg("domain") = py::none(),
+      "Intersection over union of two masks (non-zero = in), over `domain` when given.");
+}
+
+}  // namespace catageo::python

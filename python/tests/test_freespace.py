@@ -1,0 +1,101 @@
+# SPDX-License-Identifier: GPL-3.0-or-later
+"""Free space against the exact label of a ray-traced render, and the same
+answer whatever layout the image comes in."""
+
+import numpy as np
+import pytest
+
+import catageo
+from conftest import SCENES
+
+NAMES = ["obstacles_indoor_parabolic", "corridor_indoor_hyperbolic"]
+
+
+def iou(a, b, domain):
+    a, b, d = a != 0, b != 0, domain != 0
+    return ((a & b & d).sum()) / ((a | b) & d).sum()
+
+
+def polygon_area(p):
+    x, y = p[:, 0], p[:, 1]
+    return 0.5 * abs(np.dot(x, np.roll(y, -1)) - np.dot(y, np.roll(x, -1)))
+
+
+@pytest.mark.parametrize("name", NAMES)
+def test_free_space_matches_the_exact_label(name):
+    camera = catageo.read_calibration(SCENES / f"{name}.yaml")
+    image = catageo.read_image(SCENES / f"{name}.png")
+    label = catageo.read_mask(SCENES / f"{name}_label.png")
+    fs = catageo.free_space(image, camera)
+    assert fs.mask.shape == label.shape and fs.mask.dtype == np.uint8
+    assert set(np.unique(fs.mask)) <= {0, 255}
+    assert iou(fs.mask, label, camera.domain_mask()) >= 0.95
+    assert catageo.mask_iou(fs.mask, label, camera.domain_mask()) == pytest.approx(
+        iou(fs.mask, label, camera.domain_mask()))
+    assert fs.distance.dtype == np.float32 and np.isnan(fs.distance[0, 0])
+    assert 0 < fs.threshold < 3
+    # The outlines bound the mask: their area, less the holes', is its pixel count.
+    area = sum(polygon_area(o) for o in fs.outlines) - sum(polygon_area(h) for h in fs.holes)
+    assert area == pytest.approx(np.count_nonzero(fs.mask), rel=0.03)
+
+
+@pytest.fixture(scope="module")
+def reference(parabolic, hall_image):
+    return catageo.free_space(hall_image, parabolic)
+
+
+def test_any_layout_gives_the_same_free_space(parabolic, hall_image, reference):
+    # The colour structure tensor sums over channels: their order does not matter.
+    for name, image in [
+        ("RGB (negative channel stride)", hall_image[:, :, ::-1]),
+        ("Fortran order", np.asfortranarray(hall_image)),
+        ("a crop of a wider array", np.pad(hall_image, ((0, 0), (3, 5), (0, 0)))[:, 3:-5]),
+        ("BGRA", np.dstack([hall_image, np.full(hall_image.shape[:2], 255, np.uint8)])),
+    ]:
+        np.testing.assert_array_equal(catageo.free_space(image, parabolic).mask, reference.mask, err_msg=name)
+    for name, image in [("uint16", hall_image.astype(np.uint16) * 257),
+                        ("float32", hall_image.astype(np.float32) / 255)]:
+        assert iou(catageo.free_space(image, parabolic).mask, reference.mask, parabolic.domain_mask()) > 0.999, name
+    grey = hall_image.mean(axis=2).astype(np.uint8)
+    assert catageo.free_space(grey, parabolic).mask.shape == (600, 800)
+    assert catageo.free_space(grey[:, :, None], parabolic).mask.shape == (600, 800)
+
+
+def test_results_are_views_of_the_result(reference):
+    a, b = reference.mask, reference.mask
+    assert a is not b and np.shares_memory(a, b)  # no copy per access
+    assert not a.flags.owndata
+    assert np.shares_memory(reference.distance, reference.distance)
+
+
+def test_options_as_keywords_or_an_object(parabolic, hall_image):
+    a = catageo.free_space(hall_image, parabolic, threshold=0.2, morphology_radius=0)
+    o = catageo.FreeSpaceOptions(threshold=0.2)
+    o.morphology_radius = 0
+    b = catageo.extract_free_space(hall_image, parabolic, o)
+    assert a.threshold == b.threshold == 0.2
+    np.testing.assert_array_equal(a.mask, b.mask)
+    domain = parabolic.domain_mask() != 0
+    # Without morphology the mask is exactly the thresholded distance in the domain.
+    np.testing.assert_array_equal(a.mask != 0, (a.distance <= 0.2) & domain)
+    t = catageo.automatic_threshold(a.distance, 3.0)
+    assert t == pytest.approx(catageo.free_space(hall_image, parabolic).threshold)
+
+
+def test_wrong_images_are_clear_errors(parabolic, hall_image):
+    with pytest.raises(catageo.DataError, match="800x100 but the calibration is 800x600"):
+        catageo.free_space(hall_image[:100], parabolic)
+    with pytest.raises(ValueError, match="image: expected a uint8, uint16 or float32 array.*got a float64"):
+        catageo.free_space(hall_image.astype(np.float64), parabolic)
+    with pytest.raises(ValueError, match=r"got a uint8 array of shape \(600, 800, 2\)"):
+        catageo.free_space(hall_image[:, :, :2], parabolic)
+    with pytest.raises(ValueError, match=r"shape \(600,\)"):
+        catageo.free_space(hall_image[:, 0, 0], parabolic)
+    with pytest.raises(TypeError, match="image: expected a numpy array, got None"):
+        catageo.free_space(None, parabolic)
+    with pytest.raises(TypeError, match="unexpected keyword argument 'treshold'"):
+        catageo.free_space(hall_image, parabolic, treshold=0.2)
+    with pytest.raises(TypeError, match="options must be a FreeSpaceOptions"):
+        catageo.free_space(hall_image, parabolic, catageo.PlanningOptions())
+    with pytest.raises(catageo.InvalidArgument, match="max_distance"):
+        catageo.free_space(hall_image, parabolic, max_distance=0)

@@ -1,0 +1,152 @@
+# SPDX-License-Identifier: GPL-3.0-or-later
+"""Planning: a plan on the bundled hall checked against the scene's own
+geometry (data/scenes/*.json, metres) and the closed-form floor points; a
+corridor whose safest path and clearance are known; options and errors."""
+
+import json
+
+import numpy as np
+import pytest
+
+import catageo
+from conftest import SCENES, closed_form_lift
+
+NAME = "obstacles_indoor_parabolic"
+START, GOAL = (558.8, 190.9), (213.0, 276.2)  # README's example
+
+
+@pytest.fixture(scope="module")
+def scene():
+    return json.loads((SCENES / f"{NAME}.json").read_text())
+
+
+@pytest.fixture(scope="module")
+def free(parabolic, hall_label):
+    return hall_label
+
+
+@pytest.fixture(scope="module")
+def path(parabolic, free):
+    return catageo.plan(free, parabolic, start=START, goal=GOAL)
+
+
+def floor_of(camera, uv):
+    s = closed_form_lift(camera.parameters, uv)
+    return camera.parameters.floor_height * s / s[:, 2:3]
+
+
+def geometric_clearance(scene, X):
+    """Distance [m] on the floor from points to the nearest obstacle footprint
+    or wall of the scene; the free space seen in the image is no larger."""
+    x, y = X[:, 0], X[:, 1]
+    (x0, y0, x1, y1), = scene["free_rectangles"]
+    d = np.minimum.reduce([x - x0, x1 - x, y - y0, y1 - y])
+    for kind, *g in scene["obstacle_footprints"]:
+        if kind == "box":
+            bx0, by0, bx1, by1 = g
+            dx = np.maximum.reduce([bx0 - x, np.zeros_like(x), x - bx1])
+            dy = np.maximum.reduce([by0 - y, np.zeros_like(y), y - by1])
+            d = np.minimum(d, np.hypot(dx, dy))
+        else:
+            cx, cy, r = g
+            d = np.minimum(d, np.hypot(x - cx, y - cy) - r)
+    return d
+
+
+def test_the_plan_on_the_hall_goes_from_start_to_goal(path, free):
+    assert path.metric == catageo.PathMetric.floor  # 'riemannian' with floor_height: the floor metric
+    assert path.pixels.shape == (len(path), 2) and len(path) > 100
+    np.testing.assert_allclose(path.pixels[0], START, atol=1e-9)
+    assert np.hypot(*(path.pixels[-1] - GOAL)) < 1.5
+    rows, cols = np.round(path.pixels[:, 1]).astype(int), np.round(path.pixels[:, 0]).astype(int)
+    assert (free[rows, cols] != 0).all()
+
+
+def test_the_path_figures_follow_from_its_points(parabolic, path):
+    X = floor_of(parabolic, path.pixels)
+    np.testing.assert_allclose(path.floor, X, atol=1e-9)
+    np.testing.assert_allclose(path.sphere, closed_form_lift(parabolic.parameters, path.pixels), atol=1e-12)
+    assert path.length_m == pytest.approx(np.linalg.norm(np.diff(X, axis=0), axis=1).sum(), rel=1e-6)
+    assert path.length_px == pytest.approx(np.linalg.norm(np.diff(path.pixels, axis=0), axis=1).sum(), rel=1e-9)
+    assert path.min_clearance_m == pytest.approx(path.clearance_m.min())
+    assert path.mean_clearance_m == pytest.approx(path.clearance_m.mean(), rel=1e-6)
+    assert path.arc_length[0] == 0 and path.arc_length[-1] == pytest.approx(1.0)
+    assert ((path.speed >= 0.05) & (path.speed <= 1)).all()
+
+
+def test_the_clearance_is_within_the_scene_geometry(scene, parabolic, path):
+    # The scene's start and goal (metres) are the pixels the example plans between.
+    np.testing.assert_allclose(floor_of(parabolic, [START, GOAL])[:, :2], [scene["start"], scene["goal"]], atol=0.02)
+    truth = geometric_clearance(scene, path.floor)
+    assert (truth > 0.1).all()  # the path keeps off every obstacle and wall
+    # F1 is the distance to the free space's boundary: never beyond the
+    # obstacles, up to the mesh's resolution (a few centimetres here).
+    assert (path.clearance_m <= truth + 0.05).all()
+    # Where the path passes closest, nothing hides the floor: the two agree.
+    assert path.min_clearance_m == pytest.approx(truth.min(), abs=0.05)
+
+
+def test_riemannian_paths_keep_at_least_the_euclidean_clearance(parabolic, free, path):
+    euclidean = catageo.plan(free, parabolic, START, GOAL, metric="euclidean")
+    assert euclidean.metric == catageo.PathMetric.euclidean
+    assert path.min_clearance_m >= euclidean.min_clearance_m - 1e-9
+
+
+def test_a_corridor_path_follows_its_middle():
+    camera = catageo.Camera(image_size=(800, 600), xi=1.0, fx=250.0, fy=250.0, cx=399.5, cy=299.5,
+                            blind_radius=40.0, rim_radius=290.0)
+    mask = np.zeros((600, 800), np.uint8)
+    mask[:, 480:580] = 255  # 100 px wide: the middle is x = 529.5, 49.5 px from either side
+    p = catageo.plan(mask, camera, (529.5, 250.0), (529.5, 350.0), metric="euclidean")
+    np.testing.assert_allclose(p.pixels[:, 0], 529.5, atol=2.0)
+    assert p.min_clearance == pytest.approx(49.5, abs=2.0)
+    assert np.isnan(p.length_m) and p.floor.shape == (0, 3)  # no floor_height: no metres
+
+
+def test_options_as_keywords_or_an_object_plan_alike(parabolic, free):
+    o = catageo.PlanningOptions(metric="sphere", min_speed=0.1, saturation=0.2)
+    o.mesh.max_edge = 6.0
+    a = catageo.plan_path(free, parabolic, START, GOAL, o)
+    b = catageo.plan(free, parabolic, START, GOAL, metric="sphere", min_speed=0.1, saturation=0.2,
+                     mesh=catageo.CdtOptions(max_edge=6.0))
+    c = catageo.plan(free, parabolic, START, GOAL, metric=None, options=o)
+    planner = catageo.PathPlanner(free, parabolic, o)
+    d, F2 = planner.plan(START, GOAL, potential=True)
+    for other in (b, c, d):
+        np.testing.assert_array_equal(other.pixels, a.pixels)
+    assert a.metric == catageo.PathMetric.sphere and a.saturation == 0.2
+    assert F2.shape == (600, 800) and F2.dtype == np.float32
+    assert F2[int(GOAL[1]), int(GOAL[0])] < 0.05 * np.nanmax(F2)
+    F1 = planner.clearance_map()
+    assert np.nanmax(F1) > 0 and planner.floor_clearance_map().shape == (600, 800)
+    assert planner.mesh.vertex_count > 1000 and planner.saturation == 0.2
+
+
+def test_planning_errors_say_why(parabolic, free):
+    reasons = catageo.PlanningErrorReason
+    with pytest.raises(catageo.PlanningError) as e:
+        catageo.plan(free, parabolic, (399.5, 299.5), GOAL)
+    assert e.value.reason == reasons.start_not_free and "blind spot" in str(e.value)
+    box = parabolic.project([1.2, 0.05, 0.7])  # the middle of a box standing on the floor
+    with pytest.raises(catageo.PlanningError) as e:
+        catageo.plan(free, parabolic, START, tuple(box))
+    assert e.value.reason == reasons.goal_not_free and e.value.reason == catageo.PlanningError.Reason.goal_not_free
+    with pytest.raises(catageo.PlanningError) as e:
+        catageo.plan(np.zeros_like(free), parabolic, START, GOAL)
+    assert e.value.reason == reasons.empty_free_space
+    halves = free.copy()
+    halves[:, 395:405] = 0
+    with pytest.raises(catageo.PlanningError) as e:
+        catageo.plan(halves, parabolic, START, GOAL)
+    assert e.value.reason == reasons.not_connected
+    snapped = catageo.plan(free, parabolic, START, tuple(box), snap=True)
+    assert np.hypot(*np.subtract(snapped.goal, box)) > 1
+    with pytest.raises(catageo.DataError):
+        catageo.plan(free[:100], parabolic, START, GOAL)
+    with pytest.raises(catageo.InvalidArgument):
+        catageo.plan(free, parabolic, START, GOAL, min_speed=0.0)
+    with pytest.raises(catageo.InvalidArgument):
+        catageo.plan(free, parabolic, START, GOAL, metric="manhattan")
+    with pytest.raises(catageo.DataError):
+        catageo.plan(free, catageo.Camera(parabolic.parameters.__class__(
+            image_size=(800, 600), xi=1.0, fx=250.0, fy=250.0, cx=399.5, cy=299.5)), START, GOAL, metric="floor")
