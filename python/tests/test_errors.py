@@ -104,3 +104,16 @@ def test_wrong_arrays_are_value_errors_naming_the_argument(parabolic):
     image = catageo.read_image(SCENES / "obstacles_indoor_parabolic.png")
     with pytest.raises(ValueError, match="dtype|float64"):
         catageo.MetricField.colour(image.astype(np.complex64))
+
+
+def test_a_python_metric_s_errors_come_through_the_solver():
+    def metric(x, y):
+        if x > 10:
+            raise RuntimeError(f"no metric at x = {x}")
+        return [[1.0, 0.0], [0.0, 1.0]]
+
+    with pytest.raises(RuntimeError, match="no metric at x = 11"):
+        catageo.FastMarching(catageo.grid_mesh((20, 20)), catageo.MetricField.from_function(metric))
+    with pytest.raises(ValueError, match="2 x 2 matrix"):
+        catageo.FastMarching(catageo.grid_mesh((5, 5)), catageo.MetricField.from_function(lambda x, y: 3.0))
+    assert catageo.MetricField.from_function(lambda x, y: None).evaluate((1.0, 1.0)) is None
