@@ -6,10 +6,12 @@
 #include "exceptions.hpp"
 #include "ndarray.hpp"
 #include "options.hpp"
+#include "solvers.hpp"
 
 #include <catageo/eikonal.hpp>
 #include <catageo/error.hpp>
 
+#include <pybind11/functional.h>
 #include <pybind11/stl.h>
 
 #include <mutex>
@@ -21,21 +23,15 @@ namespace {
 
 PyObject* g_geodesic_error = nullptr;
 
-// catageo.FastMarching: the solver and a mutex. The C++ solver belongs to
-// one thread at a time; Python threads may share the object, so every call
-// takes the mutex, always with the GIL released (a thread waiting for the
-// mutex while holding the GIL would block the solving one forever).
-struct Solver {
-  Solver(const TriangleMesh& mesh, const MetricField& metric) : fm(mesh, metric) {}
-  FastMarching fm;
-  std::mutex mutex;
-};
 
-template <class F>
-auto locked(Solver& s, F f) {
-  py::gil_scoped_release release;
-  std::lock_guard<std::mutex> lock(s.mutex);
-  return f(s.fm);
+const ArraySpec& speedSpec() {
+  static const ArraySpec spec{{CV_32F, CV_64F}, {1}, false, 1};
+  return spec;
+}
+
+const ArraySpec& tensorSamplesSpec() {
+  static const ArraySpec spec{{CV_32F, CV_64F}, {3}, false, 1};
+  return spec;
 }
 
 std::string summaryRepr(const FastMarchingSummary& s) { return "FastMarchingSummary(" + s.briefReport() + ")"; }
@@ -128,20 +124,27 @@ void bindEikonal(py::module_& m) {
   py::enum_<StopReason>(m, "StopReason", "Why a solve stopped.")
       .value("exhausted", StopReason::Exhausted, "every vertex reachable from the sources was accepted")
       .value("max_distance", StopReason::MaxDistance, "the front passed max_distance")
-      .value("target_reached", StopReason::TargetReached, "the target's triangle was accepted");
+      .value("target_reached", StopReason::TargetReached, "the target's triangle was accepted")
+      .value("callback", StopReason::Callback, "FastMarchingOptions.stop_when said so");
 
   py::class_<FastMarchingOptions>(m, "FastMarchingOptions", "Options of FastMarching.solve (keywords: the fields).")
-      .def(py::init([](double max_distance, std::optional<cv::Point2d> target) {
+      .def(py::init([](double max_distance, std::optional<cv::Point2d> target,
+                       std::function<bool(double)> stop_when) {
              FastMarchingOptions o;
              o.max_distance = max_distance;
              o.target = target;
+             o.stop_when = std::move(stop_when);
              return o;
            }),
-           py::arg("max_distance") = std::numeric_limits<double>::infinity(), py::arg("target") = py::none())
+           py::arg("max_distance") = std::numeric_limits<double>::infinity(), py::arg("target") = py::none(),
+           py::arg("stop_when") = py::none())
       .def_readwrite("max_distance", &FastMarchingOptions::max_distance,
                      "stop once the front passes this distance; beyond it stays inf")
       .def_readwrite("target", &FastMarchingOptions::target,
-                     "(x, y) or None: stop once the triangle containing it is accepted")
+                     "(x, y) or None: stop once the triangle containing it (and its vertices' one-ring) is accepted")
+      .def_readwrite("stop_when", &FastMarchingOptions::stop_when,
+                     "f(distance) -> bool or None: called with each accepted distance, in increasing order;\n"
+                     "True stops the march (StopReason.callback). Called with the GIL: slow")
       .def("__repr__", [](const FastMarchingOptions& o) {
         std::ostringstream s;
         s << "FastMarchingOptions(max_distance=" << o.max_distance << ", target=";
@@ -207,6 +210,23 @@ void bindEikonal(py::module_& m) {
       .def_property_readonly(
           "setup", [](Solver& s) { return s.fm.setup(); }, "FastMarchingSetup")
       .def(
+          "copy",
+          [](Solver& s) { return locked(s, [](FastMarching& fm) { return std::make_unique<Solver>(fm); }); },
+          "A solver sharing this one's set-up (read-only) and speed, with a copy of its sources and\n"
+          "no solution: copies of one solver run concurrently.")
+      .def("__copy__", [](Solver& s) { return locked(s, [](FastMarching& fm) { return std::make_unique<Solver>(fm); }); },
+           "The same as the method copy.")
+      .def(
+          "set_vertex_speed",
+          [](Solver& s, ArrayLike speed) {
+            const std::vector<double> w =
+                py::len(speed) == 0 ? std::vector<double>{} : vertexValues(speed, "speed", s.fm.mesh().vertexCount());
+            locked(s, [&](FastMarching& fm) { fm.setVertexSpeed(w); });
+          },
+          py::arg("speed"),
+          "A speed W per vertex (> 0 where used): the next solves march in G / W^2 (Fast Marching\n"
+          "Square); an empty array is 1 everywhere.")
+      .def(
           "clear_sources", [](Solver& s) { locked(s, [](FastMarching& fm) { fm.clearSources(); }); },
           "Removes all sources and the last solution.")
       .def(
@@ -268,6 +288,150 @@ void bindEikonal(py::module_& m) {
           "The geodesic from p to the nearest source along -G^-1 grad D (Heun's method), as N x 2\n"
           "points from p to a source. Options as a BacktrackOptions or keywords (step, max_steps).\n"
           "GeodesicError when it cannot get there. Releases the GIL.");
+
+  py::class_<GridMetric>(m, "GridMetric",
+                         "A metric sampled at the pixel centres of an image, with what lattice fast marching\n"
+                         "derives from it alone. Sample the camera's metric once per camera: immutable, cheap to\n"
+                         "copy, safe to share between threads.")
+      .def(py::init<>(), "An empty metric.")
+      .def(py::init([](const MetricField& metric, cv::Size size, ArrayLike domain) {
+             const MatArg d = optionalMatArg(domain, "domain", maskSpec());
+             return released([&] { return GridMetric(metric, size, d.mat); });
+           }),
+           py::arg("metric"), py::arg("size"), py::arg("domain") = py::none(),
+           "G at every pixel centre of an image of size (width, height) where domain (H x W uint8\n"
+           "or bool, optional) is non-zero and G is defined and positive definite. Releases the GIL.")
+      .def_static(
+          "from_samples",
+          [](ArrayLike tensors, ArrayLike domain) {
+            const MatArg t = matArg(tensors, "tensors", tensorSamplesSpec());
+            const MatArg d = optionalMatArg(domain, "domain", maskSpec());
+            return released([&] { return GridMetric::fromSamples(t.mat, d.mat); });
+          },
+          py::arg("tensors"), py::arg("domain") = py::none(),
+          "From H x W x 3 samples (g11, g12, g22), float32 or float64 (NaN or not positive definite =\n"
+          "outside), optionally restricted to domain.")
+      .def_property_readonly("empty", &GridMetric::empty, "No pixel.")
+      .def_property_readonly("size", &GridMetric::size, "(width, height)")
+      .def_property_readonly("defined_pixels", &GridMetric::definedPixels, "Pixels where the metric is defined.")
+      .def(
+          "domain", [](const GridMetric& g) { return arrayFromMat(g.domain()); },
+          "H x W uint8, 255 where the metric is defined.")
+      .def(
+          "samples", [](const GridMetric& g) { return arrayFromMat(g.samples()); },
+          "The samples, H x W x 3 float32 (g11, g12, g22), NaN outside.")
+      .def_property_readonly("obtuse_triangles", &GridMetric::obtuseTriangles,
+                             "Stencil triangles obtuse in the metric.")
+      .def_property_readonly("unsplit_triangles", &GridMetric::unsplitTriangles,
+                             "Obtuse stencil triangles that could not be split into acute ones.")
+      .def_property_readonly("memory_bytes", &GridMetric::memoryBytes, "Memory held [bytes].")
+      .def("__repr__", [](const GridMetric& g) {
+        return "GridMetric(" + std::to_string(g.size().width) + "x" + std::to_string(g.size().height) + ", " +
+               std::to_string(g.definedPixels()) + " pixels defined)";
+      });
+
+  py::class_<GridSolver>(m, "GridFastMarching",
+                         "Kimmel-Sethian fast marching on the pixel lattice (the scheme of FastMarching on\n"
+                         "grid_mesh(), without a mesh): construct on a GridMetric, add sources, solve, read\n"
+                         "back. solve() and backtrack() release the GIL; calls on one solver are serialised.")
+      .def(py::init([](const GridMetric& metric) { return released([&] { return std::make_unique<GridSolver>(metric); }); }),
+           py::arg("metric"))
+      .def_property_readonly(
+          "metric", [](GridSolver& s) { return locked(s, [](GridFastMarching& fm) { return fm.metric(); }); },
+          "The GridMetric marched in.")
+      .def_property_readonly(
+          "size", [](GridSolver& s) { return locked(s, [](GridFastMarching& fm) { return fm.size(); }); },
+          "(width, height)")
+      .def(
+          "set_metric",
+          [](GridSolver& s, const GridMetric& metric) { locked(s, [&](GridFastMarching& fm) { fm.setMetric(metric); }); },
+          py::arg("metric"), "Marches in another metric from now on; removes the sources.")
+      .def(
+          "set_metric_samples",
+          [](GridSolver& s, ArrayLike tensors, ArrayLike domain) {
+            const MatArg t = matArg(tensors, "tensors", tensorSamplesSpec());
+            const MatArg d = optionalMatArg(domain, "domain", maskSpec());
+            locked(s, [&](GridFastMarching& fm) { fm.setMetricSamples(t.mat, d.mat); });
+          },
+          py::arg("tensors"), py::arg("domain") = py::none(),
+          "Marches in GridMetric.from_samples(tensors, domain) from now on, reusing the buffers.")
+      .def(
+          "set_speed",
+          [](GridSolver& s, ArrayLike speed) {
+            const MatArg w = optionalMatArg(speed, "speed", speedSpec());
+            locked(s, [&](GridFastMarching& fm) { fm.setSpeed(w.mat); });
+          },
+          py::arg("speed"),
+          "A speed W per pixel (H x W float32 or float64, > 0 where used; None = 1): the next\n"
+          "solves march in G / W^2.")
+      .def(
+          "set_region",
+          [](GridSolver& s, ArrayLike region) {
+            const MatArg r = optionalMatArg(region, "region", maskSpec());
+            locked(s, [&](GridFastMarching& fm) { fm.setRegion(r.mat); });
+          },
+          py::arg("region"), "Restricts the next solves to region != 0 (H x W uint8 or bool; None = all).")
+      .def(
+          "clear_sources", [](GridSolver& s) { locked(s, [](GridFastMarching& fm) { fm.clearSources(); }); },
+          "Removes all sources and the last solution.")
+      .def(
+          "add_source_pixel",
+          [](GridSolver& s, const cv::Point& p, double d0) {
+            locked(s, [&](GridFastMarching& fm) { fm.addSourcePixel(p, d0); });
+          },
+          py::arg("p"), py::arg("d0") = 0.0, "Pixel p = (x, y) starts at distance d0 >= 0.")
+      .def(
+          "add_source_point",
+          [](GridSolver& s, const cv::Point2d& p, double radius) {
+            locked(s, [&](GridFastMarching& fm) { fm.addSourcePoint(p, radius); });
+          },
+          py::arg("p"), py::arg("radius") = FastMarching::kDefaultSourceRadius,
+          "A point source: the pixels of a metric ball around p start at their exact local distance.\n"
+          "InvalidArgument where the metric is undefined at p.")
+      .def(
+          "add_source_mask",
+          [](GridSolver& s, ArrayLike mask) {
+            const MatArg mk = matArg(mask, "mask", maskSpec());
+            locked(s, [&](GridFastMarching& fm) { fm.addSourceMask(mk.mat); });
+          },
+          py::arg("mask"), "Every non-zero pixel of mask (H x W uint8 or bool) starts at 0.")
+      .def(
+          "add_boundary_sources",
+          [](GridSolver& s) { locked(s, [](GridFastMarching& fm) { fm.addBoundarySources(); }); },
+          "Every pixel of the marching domain with an 8-neighbour outside it starts at 0.")
+      .def(
+          "solve",
+          [](GridSolver& s, const py::object& options, const py::kwargs& kwargs) {
+            const FastMarchingOptions o = optionsFrom<FastMarchingOptions>(options, kwargs, "solve");
+            return locked(s, [&](GridFastMarching& fm) { return fm.solve(o); });
+          },
+          py::arg("options") = py::none(),
+          "Marches from the sources (options as a FastMarchingOptions or keywords). Releases the GIL.")
+      .def(
+          "distance",
+          [](GridSolver& s) { return arrayFromMat(locked(s, [](GridFastMarching& fm) { return fm.distance().clone(); })); },
+          "The distance per pixel after solve(): an H x W float32 copy, NaN where not computed.")
+      .def(
+          "distance_at",
+          [](GridSolver& s, ArrayLike p) {
+            return mapPixels<double>(p, "p", [&](const cv::Point2d& q) {
+              std::lock_guard<std::mutex> lock(s.mutex);
+              return s.fm.distanceAt(q);
+            });
+          },
+          py::arg("p"), "Bilinear interpolation at points (one (x, y) or N x 2); NaN where not computed.")
+      .def(
+          "backtrack",
+          [](GridSolver& s, const cv::Point2d& p, const py::object& options, const py::kwargs& kwargs) {
+            const BacktrackOptions o = optionsFrom<BacktrackOptions>(options, kwargs, "backtrack");
+            return arrayFromPoints(locked(s, [&](GridFastMarching& fm) { return fm.backtrack(p, o); }));
+          },
+          py::arg("p"), py::arg("options") = py::none(),
+          "The geodesic from p to the nearest source, N x 2 points. GeodesicError when it cannot get\n"
+          "there. Releases the GIL.")
+      .def_property_readonly(
+          "memory_bytes", [](GridSolver& s) { return locked(s, [](GridFastMarching& fm) { return fm.memoryBytes(); }); },
+          "Memory held by this solver, not counting the shared metric [bytes].");
 
   m.def(
       "fast_marching_distance",

@@ -6,6 +6,10 @@
 
 #include <catageo/freespace.hpp>
 
+#include <pybind11/stl.h>
+
+#include <memory>
+#include <mutex>
 #include <sstream>
 
 namespace catageo::python {
@@ -15,6 +19,13 @@ namespace {
 py::list polylines(const std::vector<std::vector<cv::Point2d>>& p) {
   return listOfPolylines(std::vector<std::vector<cv::Point2d>>(p));
 }
+
+// catageo.FreeSpaceExtractor: one thread at a time, as in C++.
+struct Extractor {
+  Extractor(const UnifiedCamera& camera, const FreeSpaceOptions& options) : fx(camera, options) {}
+  FreeSpaceExtractor fx;
+  std::mutex mutex;
+};
 
 FreeSpace extract(ArrayLike image, const UnifiedCamera& camera, const py::object& options, const py::kwargs& kwargs,
                   const char* function) {
@@ -63,6 +74,23 @@ void bindFreeSpace(py::module_& m) {
         return s.str();
       });
 
+  py::enum_<ThresholdMethod>(m, "ThresholdMethod", "How the free-space threshold was chosen.")
+      .value("given", ThresholdMethod::Given, "FreeSpaceOptions.threshold")
+      .value("valley", ThresholdMethod::Valley, "the first valley of the Dc histogram after the floor's peak")
+      .value("otsu", ThresholdMethod::Otsu, "no valley: Otsu's split of the reached distances");
+
+  py::class_<ThresholdChoice>(m, "ThresholdChoice", "A threshold of Dc and how it was found.")
+      .def_readonly("threshold", &ThresholdChoice::threshold, "the threshold")
+      .def_readonly("method", &ThresholdChoice::method, "ThresholdMethod")
+      .def_readonly("confidence", &ThresholdChoice::confidence,
+                    "how clearly it separates floor from the rest, in [0, 1]")
+      .def("__repr__", [](const ThresholdChoice& c) {
+        std::ostringstream s;
+        s << "ThresholdChoice(threshold=" << c.threshold << ", method=" << toString(c.method)
+          << ", confidence=" << c.confidence << ")";
+        return s.str();
+      });
+
   py::class_<FreeSpace>(m, "FreeSpace", "The free space of one image (mask and distance share the result's memory).")
       .def_property_readonly(
           "mask", [](const FreeSpace& f) { return arrayFromMat(f.mask); }, "H x W uint8, 255 = free")
@@ -70,6 +98,10 @@ void bindFreeSpace(py::module_& m) {
           "distance", [](const FreeSpace& f) { return arrayFromMat(f.distance); },
           "H x W float32 colour distance Dc, NaN where not computed")
       .def_readonly("threshold", &FreeSpace::threshold, "the Dc threshold used")
+      .def_readonly("threshold_method", &FreeSpace::threshold_method, "ThresholdMethod: how it was chosen")
+      .def_readonly("confidence", &FreeSpace::confidence,
+                    "how clearly the threshold separates floor from the rest, in [0, 1]")
+      .def_readonly("warnings", &FreeSpace::warnings, "what a user should know (a list of str)")
       .def_property_readonly(
           "outlines", [](const FreeSpace& f) { return polylines(f.outlines); },
           "outer boundaries: a list of N x 2 arrays [px]")
@@ -84,6 +116,32 @@ void bindFreeSpace(py::module_& m) {
         return s.str();
       });
 
+  py::class_<Extractor>(m, "FreeSpaceExtractor",
+                        "Free space frame after frame for one camera: the domain, the seed ring and the\n"
+                        "solver's buffers are made once. Calls on one extractor are serialised; one per\n"
+                        "thread for parallel frames.")
+      .def(py::init([](const UnifiedCamera& camera, const py::object& options, const py::kwargs& kwargs) {
+             const FreeSpaceOptions o = optionsFrom<FreeSpaceOptions>(options, kwargs, "FreeSpaceExtractor");
+             return released([&] { return std::make_unique<Extractor>(camera, o); });
+           }),
+           py::arg("camera"), py::arg("options") = py::none(),
+           "Options as a FreeSpaceOptions or its fields' keywords; InvalidArgument for bad ones.")
+      .def_property_readonly(
+          "camera", [](const Extractor& e) { return e.fx.camera(); }, "The camera (a copy).")
+      .def_property_readonly(
+          "options", [](const Extractor& e) { return e.fx.options(); }, "The FreeSpaceOptions (a copy).")
+      .def(
+          "extract",
+          [](Extractor& e, ArrayLike image) {
+            const MatArg img = matArg(image, "image", imageSpec());
+            return released([&] {
+              std::lock_guard<std::mutex> lock(e.mutex);
+              return e.fx.extract(img.mat);
+            });
+          },
+          py::arg("image"),
+          "The free space of an image (as for free_space) of the calibration's size. Releases the GIL.");
+
   m.def(
       "free_space",
       [](ArrayLike image, const UnifiedCamera& camera, const py::object& options, const py::kwargs& kwargs) {
@@ -97,6 +155,15 @@ void bindFreeSpace(py::module_& m) {
       },
       py::arg("image"), py::arg("camera"), py::arg("options") = py::none(), "free_space under its C++ name.");
   m.def(
+      "choose_threshold",
+      [](ArrayLike distance, double max_distance) {
+        const MatArg d = matArg(distance, "distance", floatMapSpec());
+        return released([&] { return chooseThreshold(d.mat, max_distance); });
+      },
+      py::arg("distance"), py::arg("max_distance"),
+      "The automatic threshold of the finite values of Dc up to max_distance, and how it was\n"
+      "found: the first valley of their histogram after its main peak, or Otsu's split.");
+  m.def(
       "automatic_threshold",
       [](ArrayLike distance, double max_distance) {
         const MatArg d = matArg(distance, "distance", floatMapSpec());
@@ -104,8 +171,7 @@ void bindFreeSpace(py::module_& m) {
         return automaticThreshold(d.mat, max_distance);
       },
       py::arg("distance"), py::arg("max_distance"),
-      "The automatic threshold: the first valley of the histogram of the finite values of Dc\n"
-      "after its main peak.");
+      "choose_threshold(distance, max_distance).threshold.");
   m.def(
       "mask_iou",
       [](ArrayLike a, ArrayLike b, ArrayLike domain) {

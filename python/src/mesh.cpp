@@ -175,13 +175,18 @@ void bindMesh(py::module_& m) {
           "max_vertices", [](const CdtOptionsPy& o) { return o.options.max_vertices; },
           [](CdtOptionsPy& o, long long v) { o.options.max_vertices = v; },
           "the most vertices the mesh may have; 0 = max_mesh_vertices()")
+      .def_property(
+          "lattice_seeds", [](const CdtOptionsPy& o) { return o.options.lattice_seeds; },
+          [](CdtOptionsPy& o, bool v) { o.options.lattice_seeds = v; },
+          "seed vertices on a triangular lattice of spacing max_edge first: nearly the same mesh, faster")
       .def("__repr__", [](const CdtOptionsPy& p) {
         const CdtOptions& o = p.options;
         std::ostringstream s;
         s << "CdtOptions(simplify_tolerance=" << o.simplify_tolerance << ", max_edge=" << o.max_edge
           << ", shape_bound=" << o.shape_bound << ", min_region_area=" << o.min_region_area
           << ", size_metric=" << (p.size_metric ? "MetricField" : "None") << ", metric_scale=" << o.metric_scale
-          << ", max_vertices=" << o.max_vertices << ")";
+          << ", max_vertices=" << o.max_vertices << ", lattice_seeds=" << (o.lattice_seeds ? "True" : "False")
+          << ")";
         return s.str();
       });
 

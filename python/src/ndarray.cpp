@@ -247,14 +247,36 @@ bool loadNumbers(handle src, double* out, int rows, int cols, const char* what) 
   return true;
 }
 
-bool type_caster<cv::Size>::load(handle src, bool) {
+namespace {
+
+// Two whole numbers (>= 0 unless `negative`) into ints.
+bool loadInts(handle src, int* out, const char* what, bool negative) {
   double v[2];
-  if (!loadNumbers(src, v, 2, 0, "a size (width, height)")) return false;
+  if (!loadNumbers(src, v, 2, 0, what)) return false;
   for (double x : v)
-    if (!(x == std::floor(x) && x >= 0 && x <= std::numeric_limits<int>::max()))
-      throw catageo::InvalidArgument("expected a size (width, height) of whole numbers >= 0, got (" +
-                                     std::to_string(v[0]) + ", " + std::to_string(v[1]) + ")");
-  value = {static_cast<int>(v[0]), static_cast<int>(v[1])};
+    if (!(x == std::floor(x) && x >= (negative ? std::numeric_limits<int>::min() : 0) &&
+          x <= std::numeric_limits<int>::max()))
+      throw catageo::InvalidArgument(std::string("expected ") + what + " of whole numbers" +
+                                     (negative ? "" : " >= 0") + ", got (" + std::to_string(v[0]) + ", " +
+                                     std::to_string(v[1]) + ")");
+  out[0] = static_cast<int>(v[0]);
+  out[1] = static_cast<int>(v[1]);
+  return true;
+}
+
+}  // namespace
+
+bool type_caster<cv::Size>::load(handle src, bool) {
+  int v[2];
+  if (!loadInts(src, v, "a size (width, height)", false)) return false;
+  value = {v[0], v[1]};
+  return true;
+}
+
+bool type_caster<cv::Point>::load(handle src, bool) {
+  int v[2];
+  if (!loadInts(src, v, "a pixel (x, y)", true)) return false;
+  value = {v[0], v[1]};
   return true;
 }
 

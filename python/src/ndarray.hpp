@@ -98,9 +98,10 @@ std::string pathArg(py::handle obj);
 
 // --- Calls -----------------------------------------------------------------
 
-/// f() with the GIL released: f must not touch Python objects.
+/// f() with the GIL released: f must not touch Python objects. A reference
+/// f returns is returned as such.
 template <class F>
-auto released(F f) {
+decltype(auto) released(F f) {
   py::gil_scoped_release release;
   return f();
 }
@@ -242,6 +243,13 @@ struct type_caster<cv::Point2d> {
   static handle cast(const cv::Point2d& p, return_value_policy, handle) {
     return make_tuple(p.x, p.y).release();
   }
+};
+
+template <>
+struct type_caster<cv::Point> {
+  PYBIND11_TYPE_CASTER(cv::Point, _("tuple[int, int]"));
+  bool load(handle src, bool);
+  static handle cast(const cv::Point& p, return_value_policy, handle) { return make_tuple(p.x, p.y).release(); }
 };
 
 template <>

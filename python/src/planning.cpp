@@ -5,6 +5,7 @@
 #include "exceptions.hpp"
 #include "ndarray.hpp"
 #include "options.hpp"
+#include "solvers.hpp"
 
 #include <catageo/planning.hpp>
 
@@ -33,18 +34,16 @@ struct PlanningOptionsPy {
   }
 };
 
-PathMetric metricFromName(const std::string& name, const UnifiedCamera* camera) {
-  if (name == "sphere") return PathMetric::Sphere;
-  if (name == "floor") return PathMetric::Floor;
-  if (name == "euclidean") return PathMetric::Euclidean;
-  if (name == "riemannian" && camera)
-    return camera->parameters().floor_height > 0.0 ? PathMetric::Floor : PathMetric::Sphere;
-  throw InvalidArgument("metric must be " + std::string(camera ? "'riemannian', " : "") +
-                        "'sphere', 'floor' or 'euclidean' (or a PathMetric), not '" + name + "'");
-}
-
-PathMetric metricArg(const py::handle& metric, const UnifiedCamera* camera) {
-  if (py::isinstance<py::str>(metric)) return metricFromName(metric.cast<std::string>(), camera);
+PathMetric metricArg(const py::handle& metric) {
+  if (py::isinstance<py::str>(metric)) {
+    const std::string name = metric.cast<std::string>();
+    if (name == "riemannian") return PathMetric::Riemannian;
+    if (name == "sphere") return PathMetric::Sphere;
+    if (name == "floor") return PathMetric::Floor;
+    if (name == "euclidean") return PathMetric::Euclidean;
+    throw InvalidArgument("metric must be 'riemannian', 'sphere', 'floor' or 'euclidean' (or a PathMetric), not '" +
+                          name + "'");
+  }
   if (!py::isinstance<PathMetric>(metric))
     throw py::type_error("metric must be a str or a PathMetric, not " +
                          std::string(py::str(metric.get_type().attr("__name__"))));
@@ -68,6 +67,8 @@ class Planner {
  public:
   Planner(const cv::Mat& mask, const UnifiedCamera& camera, const PlanningOptionsPy& options)
       : options_(options), planner_(mask, camera, options_.get()) {}
+  Planner(std::shared_ptr<const FreeSpaceMesh> space, const PlanningOptionsPy& options)
+      : options_(options), planner_(std::move(space), options_.get()) {}
   const PathPlanner& get() const { return planner_; }
 
  private:
@@ -94,6 +95,8 @@ const char* const kPlanDoc =
 
 void bindPlanning(py::module_& m) {
   py::enum_<PathMetric>(m, "PathMetric", "The metric the planner measures clearance and path cost in.")
+      .value("riemannian", PathMetric::Riemannian,
+             "the floor metric when the calibration has floor_height, else the sphere metric")
       .value("sphere", PathMetric::Sphere, "the sphere metric Gs: radians of view angle (the paper's)")
       .value("floor", PathMetric::Floor, "the floor metric Gf: metres on the floor (needs floor_height)")
       .value("euclidean", PathMetric::Euclidean, "pixels: the Euclidean FM2 the paper compares with");
@@ -125,8 +128,8 @@ void bindPlanning(py::module_& m) {
       }))
       .def_property(
           "metric", [](const PlanningOptionsPy& o) { return o.options.metric; },
-          [](PlanningOptionsPy& o, py::handle v) { o.options.metric = metricArg(v, nullptr); },
-          "PathMetric (or 'sphere', 'floor', 'euclidean'); sphere by default")
+          [](PlanningOptionsPy& o, py::handle v) { o.options.metric = metricArg(v); },
+          "PathMetric (or 'riemannian', 'sphere', 'floor', 'euclidean'); riemannian by default")
       .def_property(
           "saturation", [](const PlanningOptionsPy& o) { return o.options.saturation; },
           [](PlanningOptionsPy& o, double v) { o.options.saturation = v; },
@@ -134,7 +137,8 @@ void bindPlanning(py::module_& m) {
       .def_property(
           "min_speed", [](const PlanningOptionsPy& o) { return o.options.min_speed; },
           [](PlanningOptionsPy& o, double v) { o.options.min_speed = v; }, "w_min, the floor of the speed, in (0, 1] (0.05)")
-      .def_readwrite("mesh", &PlanningOptionsPy::mesh, "CdtOptions of the free space's mesh (max_edge 4)")
+      .def_readwrite("mesh", &PlanningOptionsPy::mesh,
+                     "CdtOptions of the free space's mesh when the planner makes it (max_edge 6, lattice seeds)")
       .def_property(
           "snap", [](const PlanningOptionsPy& o) { return o.options.snap; },
           [](PlanningOptionsPy& o, bool v) { o.options.snap = v; },
@@ -191,10 +195,71 @@ void bindPlanning(py::module_& m) {
       });
   m.attr("PlannedPath") = path;
 
+  py::class_<FreeSpaceMesh, std::shared_ptr<FreeSpaceMesh>>(
+      m, "FreeSpaceMesh",
+      "The free space of one frame as planners see it: its CGAL mesh and, per metric, the\n"
+      "fast-marching set-up and the clearance F1, each computed on first use. Planners in several\n"
+      "metrics share one (PathPlanner(space, metric=...)). Safe to share between threads.")
+      .def(py::init([](ArrayLike mask, const UnifiedCamera& camera, const py::object& mesh, double floor_radius) {
+             const MatArg mk = matArg(mask, "mask", maskSpec());
+             CdtOptionsPy o;
+             o.options = PlanningOptions::defaultMeshOptions();
+             if (!mesh.is_none()) o = optionsFrom<CdtOptionsPy>(mesh, py::kwargs(), "FreeSpaceMesh");
+             return released([&] { return std::make_shared<FreeSpaceMesh>(mk.mat, camera, o.get(), floor_radius); });
+           }),
+           py::arg("mask"), py::arg("camera"), py::arg("mesh") = py::none(), py::arg("floor_radius") = 10.0,
+           "mask: H x W uint8 or bool, non-zero = free, the camera's image size; mesh: CdtOptions\n"
+           "(None: the planner's defaults). Raises PlanningError (empty_free_space), DataError or\n"
+           "SizeLimitError. Releases the GIL.")
+      .def_property_readonly(
+          "mesh", [](const FreeSpaceMesh& f) -> const TriangleMesh& { return f.mesh(); },
+          py::return_value_policy::reference_internal, "The CGAL mesh of the free space.")
+      .def_property_readonly(
+          "camera", [](const FreeSpaceMesh& f) { return f.camera(); }, "The camera (a copy).")
+      .def_property_readonly("floor_radius", &FreeSpaceMesh::floorRadius, "Largest floor radius [m].")
+      .def_property_readonly("has_floor", &FreeSpaceMesh::hasFloor, "The camera has floor_height.")
+      .def(
+          "resolve", [](const FreeSpaceMesh& f, const py::object& metric) { return f.resolve(metricArg(metric)); },
+          py::arg("metric"), "The metric riemannian stands for with this camera (others as they are).")
+      .def(
+          "clearance",
+          [](py::object self, const py::object& metric) {
+            const FreeSpaceMesh& f = self.cast<const FreeSpaceMesh&>();
+            const PathMetric pm = metricArg(metric);
+            const std::vector<double>& c = released([&]() -> const std::vector<double>& { return f.clearance(pm); });
+            return readOnlyView<double>(c.data(), {static_cast<py::ssize_t>(c.size())}, self);
+          },
+          py::arg("metric"),
+          "F1 per vertex in `metric` (rad, m or px; 0 on the boundary), a read-only view. The first\n"
+          "call per metric solves it (GIL released).")
+      .def(
+          "solver",
+          [](const FreeSpaceMesh& f, const py::object& metric) {
+            const PathMetric pm = metricArg(metric);
+            return released([&] { return std::make_unique<Solver>(f.solver(pm)); });
+          },
+          py::arg("metric"), "A FastMarching set up on the mesh in `metric` (a copy sharing the set-up).")
+      .def(
+          "clearance_at",
+          [](const FreeSpaceMesh& f, ArrayLike p, const py::object& metric) {
+            const PathMetric pm = metricArg(metric);
+            return mapPixels<double>(p, "p", [&](const cv::Point2d& q) { return f.clearanceAt(q, pm); });
+          },
+          py::arg("p"), py::arg("metric"),
+          "The exact clearance at points (one (x, y) or N x 2): the distance in `metric` to the\n"
+          "nearest point of the mesh's boundary; NaN beyond the floor's horizon.")
+      .def_property_readonly("mesh_seconds", &FreeSpaceMesh::meshSeconds, "Time to mesh [s].");
+
   py::class_<Planner>(m, "PathPlanner",
                       "Fast Marching Square on one free space: the mesh, F1 and the speed are computed once\n"
                       "(in the constructor, GIL released); plan() then solves F2 from each goal. plan() may be\n"
                       "called from several threads (the C++ planner serialises the plans).")
+      .def(py::init([](std::shared_ptr<FreeSpaceMesh> space, const py::object& options, const py::kwargs& kwargs) {
+             const PlanningOptionsPy o = optionsFrom<PlanningOptionsPy>(options, kwargs, "PathPlanner");
+             return released([&] { return std::make_unique<Planner>(std::move(space), o); });
+           }),
+           py::arg("space"), py::arg("options") = py::none(),
+           "On a FreeSpaceMesh shared with other planners (options.mesh unused).")
       .def(py::init([](ArrayLike mask, const UnifiedCamera& camera, const py::object& options,
                        const py::kwargs& kwargs) {
              return makePlanner(mask, camera, optionsFrom<PlanningOptionsPy>(options, kwargs, "PathPlanner"));
@@ -239,6 +304,11 @@ void bindPlanning(py::module_& m) {
           },
           "The floor clearance in metres (H x W float32), None without floor_height.")
       .def_property_readonly(
+          "space", [](const Planner& p) { return std::const_pointer_cast<FreeSpaceMesh>(p.get().space()); },
+          "The FreeSpaceMesh planned on.")
+      .def_property_readonly(
+          "metric", [](const Planner& p) { return p.get().metric(); }, "The metric planned in (riemannian resolved).")
+      .def_property_readonly(
           "saturation", [](const Planner& p) { return p.get().saturation(); }, "F1_sat used")
       .def_property_readonly(
           "setup_seconds", [](const Planner& p) { return p.get().setupSeconds(); }, "mesh, F1 and speed [s]");
@@ -254,14 +324,14 @@ void bindPlanning(py::module_& m) {
       },
       py::arg("mask"), py::arg("camera"), py::arg("start"), py::arg("goal"), py::arg("options") = py::none(),
       "One call: PathPlanner(mask, camera, options).plan(start, goal) (the C++ planPath; metric\n"
-      "from the options, sphere by default). Releases the GIL.");
+      "from the options, riemannian by default). Releases the GIL.");
   m.def(
       "plan",
       [](ArrayLike mask, const UnifiedCamera& camera, const cv::Point2d& start, const cv::Point2d& goal,
          const py::object& metric, const py::object& options, const py::kwargs& kwargs) {
         const MatArg mk = matArg(mask, "mask", maskSpec());
         PlanningOptionsPy o = optionsFrom<PlanningOptionsPy>(options, kwargs, "plan");
-        if (!metric.is_none()) o.options.metric = metricArg(metric, &camera);
+        if (!metric.is_none()) o.options.metric = metricArg(metric);
         py::gil_scoped_release release;
         return planPath(mk.mat, camera, start, goal, o.get());
       },

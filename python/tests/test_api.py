@@ -27,7 +27,7 @@ def own_members(cls):
     names = {k for k in vars(cls) if not k.startswith("_")}
     if is_enum(cls):
         return names - {"name", "value"}
-    return names | {k for k in ("__init__", "__add__", "__len__") if k in vars(cls)
+    return names | {k for k in ("__init__", "__add__", "__len__", "__copy__") if k in vars(cls)
                     and not type(vars(cls)[k]).__name__ == "wrapper_descriptor"}
 
 
@@ -179,13 +179,14 @@ def test_options_objects_hold_their_fields():
     o.mesh.max_edge = 2.5
     o.backtrack.step = 0.1
     assert (o.saturation, o.snap, o.mesh.max_edge, o.backtrack.step) == (0.5, True, 2.5, 0.1)
-    assert o.mesh.simplify_tolerance == 1.0  # the planner's mesh defaults, as in C++
+    # The planner's mesh defaults, as in C++ (PlanningOptions::defaultMeshOptions).
+    assert (o.mesh.simplify_tolerance, o.mesh.lattice_seeds) == (1.0, True)
     c = catageo.CdtOptions(size_metric=catageo.MetricField.euclidean(), max_vertices=10)
     assert c.size_metric is not None and c.max_vertices == 10 and c.max_edge == 8.0
     f = catageo.FreeSpaceOptions()
     f.colour.max_anisotropy = 2.0
     assert f.colour.max_anisotropy == 2.0 and f.colour.epsilon == 1e-8
-    assert "PlanningOptions(metric=sphere" in repr(o)
+    assert "PlanningOptions(metric=riemannian" in repr(o)
 
 
 def test_arrays_out_share_memory_with_the_result():

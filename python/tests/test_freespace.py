@@ -78,8 +78,6 @@ def test_options_as_keywords_or_an_object(parabolic, hall_image):
     domain = parabolic.domain_mask() != 0
     # Without morphology the mask is exactly the thresholded distance in the domain.
     np.testing.assert_array_equal(a.mask != 0, (a.distance <= 0.2) & domain)
-    t = catageo.automatic_threshold(a.distance, 3.0)
-    assert t == pytest.approx(catageo.free_space(hall_image, parabolic).threshold)
 
 
 def test_wrong_images_are_clear_errors(parabolic, hall_image):
@@ -99,3 +97,27 @@ def test_wrong_images_are_clear_errors(parabolic, hall_image):
         catageo.free_space(hall_image, parabolic, catageo.PlanningOptions())
     with pytest.raises(catageo.InvalidArgument, match="max_distance"):
         catageo.free_space(hall_image, parabolic, max_distance=0)
+
+
+def test_an_extractor_gives_the_free_space_frame_after_frame(parabolic, hall_image, reference):
+    extractor = catageo.FreeSpaceExtractor(parabolic)
+    for _ in range(2):
+        fs = extractor.extract(hall_image)
+        np.testing.assert_array_equal(fs.mask, reference.mask)
+    assert fs.threshold_method == catageo.ThresholdMethod.valley
+    assert 0.5 < fs.confidence <= 1 and fs.warnings == []
+    # The front stops a little beyond the threshold, which the full histogram agrees with.
+    assert np.nanmax(fs.distance[parabolic.domain_mask() != 0]) < fs.threshold + 0.1
+    given = catageo.free_space(hall_image, parabolic, threshold=fs.threshold)
+    assert given.threshold_method == catageo.ThresholdMethod.given
+    np.testing.assert_array_equal(given.mask, fs.mask)
+    assert extractor.options.max_distance == 3.0 and extractor.camera.image_size == (800, 600)
+
+
+def test_without_a_valley_the_threshold_is_otsus_split():
+    D = (0.0003 * np.arange(10000, dtype=np.float32)).reshape(100, 100)  # uniform on [0, 3)
+    choice = catageo.choose_threshold(D, 3.0)
+    assert choice.method == catageo.ThresholdMethod.otsu
+    assert choice.threshold == pytest.approx(1.5, abs=0.05)  # Otsu halves a uniform distribution
+    assert 0.7 < choice.confidence < 0.8  # 3/4 of its variance lies between the halves
+    assert catageo.automatic_threshold(D, 3.0) == choice.threshold

@@ -159,3 +159,80 @@ def test_metric_fields_evaluate_their_definitions(hyperbolic):
     np.testing.assert_allclose(T[15, 20], [0.01**2, 0, 0], atol=1e-9)
     Gc = catageo.colour_metric_from_tensor(T, 1e-4)
     assert Gc.shape == (30, 40, 3)
+
+
+def test_lattice_fast_marching_measures_straight_lines_in_a_constant_metric():
+    G = np.array([[4.0, 1.0], [1.0, 2.0]])
+    metric = catageo.GridMetric(catageo.MetricField.constant(G), (120, 100))
+    assert metric.size == (120, 100) and metric.defined_pixels == 12000 and not metric.empty
+    fm = catageo.GridFastMarching(metric)
+    fm.add_source_point((60.0, 50.0))
+    summary = fm.solve()
+    assert summary.accepted == 12000 and summary.reason == catageo.StopReason.exhausted
+    for q in [(100.0, 50.0), (60.0, 90.0), (20.0, 20.0), (110.0, 95.0)]:
+        d = np.subtract(q, (60.0, 50.0))
+        assert fm.distance_at(q) == pytest.approx(np.sqrt(d @ G @ d), rel=0.01)
+    D = fm.distance()
+    assert D.shape == (100, 120) and D.dtype == np.float32
+    D[0, 0] = -1.0
+    assert fm.distance()[0, 0] > 0  # a copy: the solver's buffer is its own
+    path = fm.backtrack((100.0, 50.0))
+    assert tuple(path[0]) == (100.0, 50.0) and np.hypot(*(path[-1] - (60.0, 50.0))) < 2.0
+    # A speed W divides every distance from a pixel source by W.
+    fm.clear_sources()
+    fm.add_source_pixel((60, 50))
+    fm.solve()
+    D1 = fm.distance()
+    fm.set_speed(np.full((100, 120), 2.0, np.float32))
+    fm.solve()
+    np.testing.assert_allclose(fm.distance(), D1 / 2, rtol=1e-6)
+    samples = metric.samples()
+    assert samples.shape == (100, 120, 3)
+    np.testing.assert_allclose(samples[5, 5], [4.0, 1.0, 2.0])
+
+
+def test_lattice_sphere_distances_are_great_circle_angles(hyperbolic):
+    source = (560.0, 330.0)
+    metric = catageo.GridMetric(catageo.MetricField.sphere(hyperbolic), hyperbolic.image_size,
+                                hyperbolic.domain_mask())
+    fm = catageo.GridFastMarching(metric)
+    fm.add_source_point(source)
+    fm.solve()
+    D = fm.distance()
+    yy, xx = np.mgrid[0:600:7, 0:800:7]
+    uv = np.column_stack([xx.ravel(), yy.ravel()]).astype(float)
+    s = closed_form_lift(hyperbolic.parameters, uv)
+    a = closed_form_lift(hyperbolic.parameters, [source])[0]
+    keep = np.array([np.hypot(*(q - source)) > 10 and arc_inside(hyperbolic, a, r) for q, r in zip(uv, s)])
+    assert keep.sum() > 2000
+    exact = great_circle(s[keep], a)
+    got = D[uv[keep, 1].astype(int), uv[keep, 0].astype(int)]
+    relative = np.abs(got - exact) / exact
+    assert relative.mean() < 0.005 and relative.max() < 0.02
+
+
+def test_a_callback_stops_the_front_and_copies_share_the_set_up():
+    mesh = catageo.grid_mesh((100, 80))
+    fm = catageo.FastMarching(mesh, catageo.MetricField.euclidean())
+    fm.add_source_point((20.0, 40.0))
+    seen = []
+    summary = fm.solve(stop_when=lambda d: seen.append(d) or d > 10.0)
+    assert summary.reason == catageo.StopReason.callback
+    assert seen == sorted(seen) and seen[-1] > 10.0
+    d = fm.distances()
+    assert np.nanmax(d[np.isfinite(d)]) <= seen[-1] + 1e-9
+    other = fm.copy()  # the set-up and the sources, not the solution
+    assert np.isinf(other.distances()).all() or len(other.distances()) == 0
+    other.solve()
+    fresh = catageo.FastMarching(mesh, catageo.MetricField.euclidean())
+    fresh.add_source_point((20.0, 40.0))
+    fresh.solve()
+    np.testing.assert_array_equal(other.distances(), fresh.distances())
+    # A speed W divides every distance from a vertex source by W.
+    for solver in (other, fresh):
+        solver.clear_sources()
+        solver.add_source_vertex(40 * 100 + 20)  # the pixel (20, 40)
+    fresh.solve()
+    other.set_vertex_speed(np.full(mesh.vertex_count, 4.0))
+    other.solve()
+    np.testing.assert_allclose(other.distances(), fresh.distances() / 4, rtol=1e-9)

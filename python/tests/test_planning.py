@@ -108,10 +108,11 @@ def test_options_as_keywords_or_an_object_plan_alike(parabolic, free):
     o.mesh.max_edge = 6.0
     a = catageo.plan_path(free, parabolic, START, GOAL, o)
     b = catageo.plan(free, parabolic, START, GOAL, metric="sphere", min_speed=0.1, saturation=0.2,
-                     mesh=catageo.CdtOptions(max_edge=6.0))
+                     mesh=catageo.CdtOptions(max_edge=6.0, lattice_seeds=True))  # the planner's defaults but one
     c = catageo.plan(free, parabolic, START, GOAL, metric=None, options=o)
     planner = catageo.PathPlanner(free, parabolic, o)
-    d, F2 = planner.plan(START, GOAL, potential=True)
+    d = planner.plan(START, GOAL)
+    _, F2 = planner.plan(START, GOAL, potential=True)  # F2 everywhere, not only as far as the start
     for other in (b, c, d):
         np.testing.assert_array_equal(other.pixels, a.pixels)
     assert a.metric == catageo.PathMetric.sphere and a.saturation == 0.2
@@ -150,3 +151,37 @@ def test_planning_errors_say_why(parabolic, free):
     with pytest.raises(catageo.DataError):
         catageo.plan(free, catageo.Camera(parabolic.parameters.__class__(
             image_size=(800, 600), xi=1.0, fx=250.0, fy=250.0, cx=399.5, cy=299.5)), START, GOAL, metric="floor")
+
+
+def test_planners_share_one_free_space_mesh(scene, parabolic, free, path):
+    space = catageo.FreeSpaceMesh(free, parabolic)
+    riemannian = catageo.PathPlanner(space)
+    euclidean = catageo.PathPlanner(space, metric="euclidean")
+    assert riemannian.metric == catageo.PathMetric.floor and space.resolve("riemannian") == catageo.PathMetric.floor
+    assert euclidean.space.mesh.vertex_count == space.mesh.vertex_count and space.has_floor
+    np.testing.assert_array_equal(riemannian.plan(START, GOAL).pixels, path.pixels)
+    assert euclidean.plan(START, GOAL).metric == catageo.PathMetric.euclidean
+    F1 = space.clearance("floor")
+    assert F1.shape == (space.mesh.vertex_count,) and not F1.flags.writeable
+    assert (F1[space.mesh.boundary_vertices()] == 0).all()
+    # The exact clearance is the distance to the free space's boundary: never
+    # beyond the scene's obstacles and walls, and close to them where nothing
+    # hides the floor (the path's narrowest point).
+    c = space.clearance_at(path.pixels, "floor")
+    truth = geometric_clearance(scene, path.floor)
+    assert (c <= truth + 0.03).all() and c.min() == pytest.approx(truth.min(), abs=0.03)
+    solver = space.solver("euclidean")
+    solver.add_source_point(START)
+    assert solver.solve().accepted > 0
+
+
+def test_the_exact_clearance_of_a_corridor_is_the_distance_to_its_sides():
+    camera = catageo.Camera(image_size=(800, 600), xi=1.0, fx=250.0, fy=250.0, cx=399.5, cy=299.5,
+                            blind_radius=40.0, rim_radius=290.0)
+    mask = np.zeros((600, 800), np.uint8)
+    mask[:, 480:580] = 255
+    space = catageo.FreeSpaceMesh(mask, camera, catageo.CdtOptions(max_edge=4.0))
+    x = np.linspace(490.0, 570.0, 9)
+    c = space.clearance_at(np.column_stack([x, np.full(9, 300.0)]), "euclidean")
+    # The free pixels' centres run from 480 to 579: the sides are within a pixel of them.
+    np.testing.assert_allclose(c, np.minimum(x - 479.5, 579.5 - x), atol=1.0)

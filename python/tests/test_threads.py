@@ -105,6 +105,15 @@ def test_solver_setup_and_solve_release_the_gil(camera, grid):
     assert summary.accepted == grid.vertex_count
 
 
+def test_lattice_solves_release_the_gil(camera):
+    metric = assert_releases_the_gil(
+        lambda: catageo.GridMetric(catageo.MetricField.sphere(camera), camera.image_size, camera.domain_mask()))
+    fm = catageo.GridFastMarching(metric)
+    fm.add_source_point((500.0, 300.0))
+    summary = assert_releases_the_gil(fm.solve)
+    assert summary.accepted == metric.defined_pixels
+
+
 def test_distance_releases_the_gil(camera):
     D = assert_releases_the_gil(lambda: catageo.distance(camera, sources=[(500.0, 300.0)]))
     assert np.isfinite(D).sum() > 200000
@@ -114,14 +123,19 @@ def test_free_space_releases_the_gil(camera):
     image = catageo.read_image(SCENES / "obstacles_indoor_parabolic.png")
     fs = assert_releases_the_gil(lambda: catageo.free_space(image, camera))
     assert fs.mask.any()
+    extractor = assert_releases_the_gil(lambda: catageo.FreeSpaceExtractor(camera))
+    np.testing.assert_array_equal(assert_releases_the_gil(lambda: extractor.extract(image)).mask, fs.mask)
 
 
 def test_planning_releases_the_gil(camera, label):
     start, goal = (558.8, 190.9), (213.0, 276.2)
-    path = assert_releases_the_gil(lambda: catageo.plan(label, camera, start, goal))
-    planner = assert_releases_the_gil(lambda: catageo.PathPlanner(label, camera, metric="floor"))
-    again = assert_releases_the_gil(lambda: planner.plan(start, goal))
-    np.testing.assert_array_equal(again.pixels, path.pixels)
+    fine = catageo.CdtOptions(max_edge=2.0, lattice_seeds=True)  # long enough calls
+    path = assert_releases_the_gil(lambda: catageo.plan(label, camera, start, goal, mesh=fine))
+    planner = assert_releases_the_gil(lambda: catageo.PathPlanner(label, camera, metric="floor", mesh=fine))
+    again = assert_releases_the_gil(lambda: planner.plan(start, goal, potential=True))[0]
+    assert np.hypot(*(again.pixels[-1] - path.pixels[-1])) < 1.0
+    space = assert_releases_the_gil(lambda: catageo.FreeSpaceMesh(label, camera, fine))
+    assert space.mesh.vertex_count > 10000
 
 
 def test_two_threads_take_clearly_less_than_twice_one_solve(camera, grid):
