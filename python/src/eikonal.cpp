@@ -107,6 +107,56 @@ py::object distanceMap(const UnifiedCamera& camera, const py::object& sources, c
   return py::make_tuple(out, summary);
 }
 
+// The calls both solvers have, with the same names and meaning; calls on
+// one solver are serialised, and the long ones release the GIL.
+template <class S>
+void bindCommonCalls(py::class_<S>& cls) {
+  using FM = decltype(S::fm);
+  cls.def(
+         "clear_sources", [](S& s) { locked(s, [](FM& fm) { fm.clearSources(); }); },
+         "Removes all sources and the last solution.")
+      .def(
+          "add_source_point",
+          [](S& s, const cv::Point2d& p, double radius) { locked(s, [&](FM& fm) { fm.addSourcePoint(p, radius); }); },
+          py::arg("p"), py::arg("radius") = FastMarching::kDefaultSourceRadius,
+          "A point source (x, y): the vertices (pixels) of a metric ball around p spanning `radius`\n"
+          "px (on a mesh also p's triangle and their one-ring) start at the metric length of the\n"
+          "straight segment from p, their exact local distance. InvalidArgument outside the mesh or\n"
+          "where the metric is undefined.")
+      .def(
+          "add_boundary_sources", [](S& s) { locked(s, [](FM& fm) { fm.addBoundarySources(); }); },
+          "Every boundary vertex (pixel) of the domain starts at 0: the distance from its boundary.")
+      .def(
+          "solve",
+          [](S& s, const py::object& options, const py::kwargs& kwargs) {
+            const FastMarchingOptions o = optionsFrom<FastMarchingOptions>(options, kwargs, "solve");
+            return locked(s, [&](FM& fm) { return fm.solve(o); });
+          },
+          py::arg("options") = py::none(),
+          "Marches from the sources; options as a FastMarchingOptions or keywords (max_distance,\n"
+          "target, stop_when). Returns a FastMarchingSummary. InvalidArgument without sources.\n"
+          "Releases the GIL.")
+      .def(
+          "distance_at",
+          [](S& s, ArrayLike p) {
+            return mapPixels<double>(p, "p", [&](const cv::Point2d& q) {
+              std::lock_guard<std::mutex> lock(s.mutex);
+              return s.fm.distanceAt(q);
+            });
+          },
+          py::arg("p"), "The distance interpolated at points (one (x, y) or N x 2); NaN where not computed.")
+      .def(
+          "backtrack",
+          [](S& s, const cv::Point2d& p, const py::object& options, const py::kwargs& kwargs) {
+            const BacktrackOptions o = optionsFrom<BacktrackOptions>(options, kwargs, "backtrack");
+            return arrayFromPoints(locked(s, [&](FM& fm) { return fm.backtrack(p, o); }));
+          },
+          py::arg("p"), py::arg("options") = py::none(),
+          "The geodesic from p to the nearest source along -G^-1 grad D (Heun's method), as N x 2\n"
+          "points from p to a source. Options as a BacktrackOptions or keywords (step, max_steps).\n"
+          "GeodesicError when it cannot get there. Releases the GIL.");
+}
+
 }  // namespace
 
 void bindEikonal(py::module_& m) {
@@ -198,6 +248,7 @@ void bindEikonal(py::module_& m) {
                      "setup. Construction and solve() release the GIL: solvers in different threads run in\n"
                      "parallel; calls on one solver are serialised.");
   solver.attr("DEFAULT_SOURCE_RADIUS") = FastMarching::kDefaultSourceRadius;  // [px], of point sources
+  bindCommonCalls(solver);
   solver
       .def(py::init([](const TriangleMesh& mesh, const MetricField& metric) {
              py::gil_scoped_release release;
@@ -227,21 +278,9 @@ void bindEikonal(py::module_& m) {
           "A speed W per vertex (> 0 where used): the next solves march in G / W^2 (Fast Marching\n"
           "Square); an empty array is 1 everywhere.")
       .def(
-          "clear_sources", [](Solver& s) { locked(s, [](FastMarching& fm) { fm.clearSources(); }); },
-          "Removes all sources and the last solution.")
-      .def(
           "add_source_vertex",
           [](Solver& s, int v, double d0) { locked(s, [&](FastMarching& fm) { fm.addSourceVertex(v, d0); }); },
           py::arg("v"), py::arg("d0") = 0.0, "Vertex v starts at distance d0 >= 0.")
-      .def(
-          "add_source_point",
-          [](Solver& s, const cv::Point2d& p, double radius) {
-            locked(s, [&](FastMarching& fm) { fm.addSourcePoint(p, radius); });
-          },
-          py::arg("p"), py::arg("radius") = FastMarching::kDefaultSourceRadius,
-          "A point source (x, y): the vertices of its triangle, their one-ring and a metric ball\n"
-          "spanning `radius` px start at the metric length of the straight segment from p.\n"
-          "InvalidArgument outside the mesh.")
       .def(
           "add_source_polyline",
           [](Solver& s, ArrayLike polyline) {
@@ -250,44 +289,14 @@ void bindEikonal(py::module_& m) {
           },
           py::arg("polyline"), "A polyline source (N x 2 points), sampled every half pixel.")
       .def(
-          "add_boundary_sources", [](Solver& s) { locked(s, [](FastMarching& fm) { fm.addBoundarySources(); }); },
-          "Every boundary vertex starts at 0: the distance transform from the region's boundary.")
-      .def(
-          "solve",
-          [](Solver& s, const py::object& options, const py::kwargs& kwargs) {
-            const FastMarchingOptions o = optionsFrom<FastMarchingOptions>(options, kwargs, "solve");
-            return locked(s, [&](FastMarching& fm) { return fm.solve(o); });
-          },
-          py::arg("options") = py::none(),
-          "Marches from the sources; options as a FastMarchingOptions or keywords (max_distance,\n"
-          "target). Returns a FastMarchingSummary. InvalidArgument without sources. Releases the GIL.")
-      .def(
           "distances",
           [](Solver& s) { return arrayFromValues(locked(s, [](FastMarching& fm) { return fm.distances(); })); },
           "Distance per vertex after solve() (a copy); inf where unreached.")
       .def(
-          "distance_at",
-          [](Solver& s, ArrayLike p) {
-            return mapPixels<double>(p, "p", [&](const cv::Point2d& q) {
-              std::lock_guard<std::mutex> lock(s.mutex);
-              return s.fm.distanceAt(q);
-            });
-          },
-          py::arg("p"), "The distance interpolated at points (one (x, y) or N x 2); NaN outside or unreached.")
-      .def(
           "raster",
           [](Solver& s, cv::Size size) { return arrayFromMat(locked(s, [&](FastMarching& fm) { return fm.raster(size); })); },
-          py::arg("size"), "The distance as an H x W float32 image of size (width, height), NaN where not computed.")
-      .def(
-          "backtrack",
-          [](Solver& s, const cv::Point2d& p, const py::object& options, const py::kwargs& kwargs) {
-            const BacktrackOptions o = optionsFrom<BacktrackOptions>(options, kwargs, "backtrack");
-            return arrayFromPoints(locked(s, [&](FastMarching& fm) { return fm.backtrack(p, o); }));
-          },
-          py::arg("p"), py::arg("options") = py::none(),
-          "The geodesic from p to the nearest source along -G^-1 grad D (Heun's method), as N x 2\n"
-          "points from p to a source. Options as a BacktrackOptions or keywords (step, max_steps).\n"
-          "GeodesicError when it cannot get there. Releases the GIL.");
+          py::arg("size"), "The distance as an H x W float32 image of size (width, height), NaN where not computed.");
+
 
   py::class_<GridMetric>(m, "GridMetric",
                          "A metric sampled at the pixel centres of an image, with what lattice fast marching\n"
@@ -330,10 +339,12 @@ void bindEikonal(py::module_& m) {
                std::to_string(g.definedPixels()) + " pixels defined)";
       });
 
-  py::class_<GridSolver>(m, "GridFastMarching",
+  py::class_<GridSolver> grid_solver(m, "GridFastMarching",
                          "Kimmel-Sethian fast marching on the pixel lattice (the scheme of FastMarching on\n"
                          "grid_mesh(), without a mesh): construct on a GridMetric, add sources, solve, read\n"
-                         "back. solve() and backtrack() release the GIL; calls on one solver are serialised.")
+                         "back. solve() and backtrack() release the GIL; calls on one solver are serialised.");
+  bindCommonCalls(grid_solver);
+  grid_solver
       .def(py::init([](const GridMetric& metric) { return released([&] { return std::make_unique<GridSolver>(metric); }); }),
            py::arg("metric"))
       .def_property_readonly(
@@ -372,22 +383,11 @@ void bindEikonal(py::module_& m) {
           },
           py::arg("region"), "Restricts the next solves to region != 0 (H x W uint8 or bool; None = all).")
       .def(
-          "clear_sources", [](GridSolver& s) { locked(s, [](GridFastMarching& fm) { fm.clearSources(); }); },
-          "Removes all sources and the last solution.")
-      .def(
           "add_source_pixel",
           [](GridSolver& s, const cv::Point& p, double d0) {
             locked(s, [&](GridFastMarching& fm) { fm.addSourcePixel(p, d0); });
           },
           py::arg("p"), py::arg("d0") = 0.0, "Pixel p = (x, y) starts at distance d0 >= 0.")
-      .def(
-          "add_source_point",
-          [](GridSolver& s, const cv::Point2d& p, double radius) {
-            locked(s, [&](GridFastMarching& fm) { fm.addSourcePoint(p, radius); });
-          },
-          py::arg("p"), py::arg("radius") = FastMarching::kDefaultSourceRadius,
-          "A point source: the pixels of a metric ball around p start at their exact local distance.\n"
-          "InvalidArgument where the metric is undefined at p.")
       .def(
           "add_source_mask",
           [](GridSolver& s, ArrayLike mask) {
@@ -396,39 +396,9 @@ void bindEikonal(py::module_& m) {
           },
           py::arg("mask"), "Every non-zero pixel of mask (H x W uint8 or bool) starts at 0.")
       .def(
-          "add_boundary_sources",
-          [](GridSolver& s) { locked(s, [](GridFastMarching& fm) { fm.addBoundarySources(); }); },
-          "Every pixel of the marching domain with an 8-neighbour outside it starts at 0.")
-      .def(
-          "solve",
-          [](GridSolver& s, const py::object& options, const py::kwargs& kwargs) {
-            const FastMarchingOptions o = optionsFrom<FastMarchingOptions>(options, kwargs, "solve");
-            return locked(s, [&](GridFastMarching& fm) { return fm.solve(o); });
-          },
-          py::arg("options") = py::none(),
-          "Marches from the sources (options as a FastMarchingOptions or keywords). Releases the GIL.")
-      .def(
           "distance",
           [](GridSolver& s) { return arrayFromMat(locked(s, [](GridFastMarching& fm) { return fm.distance().clone(); })); },
           "The distance per pixel after solve(): an H x W float32 copy, NaN where not computed.")
-      .def(
-          "distance_at",
-          [](GridSolver& s, ArrayLike p) {
-            return mapPixels<double>(p, "p", [&](const cv::Point2d& q) {
-              std::lock_guard<std::mutex> lock(s.mutex);
-              return s.fm.distanceAt(q);
-            });
-          },
-          py::arg("p"), "Bilinear interpolation at points (one (x, y) or N x 2); NaN where not computed.")
-      .def(
-          "backtrack",
-          [](GridSolver& s, const cv::Point2d& p, const py::object& options, const py::kwargs& kwargs) {
-            const BacktrackOptions o = optionsFrom<BacktrackOptions>(options, kwargs, "backtrack");
-            return arrayFromPoints(locked(s, [&](GridFastMarching& fm) { return fm.backtrack(p, o); }));
-          },
-          py::arg("p"), py::arg("options") = py::none(),
-          "The geodesic from p to the nearest source, N x 2 points. GeodesicError when it cannot get\n"
-          "there. Releases the GIL.")
       .def_property_readonly(
           "memory_bytes", [](GridSolver& s) { return locked(s, [](GridFastMarching& fm) { return fm.memoryBytes(); }); },
           "Memory held by this solver, not counting the shared metric [bytes].");

@@ -149,52 +149,56 @@ def test_two_threads_take_clearly_less_than_twice_one_solve(camera, grid):
         serial.append(fm.distances())
 
     def cpu_wait():
-        """Seconds this thread has waited for a CPU (Linux schedstat), or 0."""
-        try:
-            with open("/proc/thread-self/schedstat") as f:
-                return int(f.read().split()[1]) * 1e-9
-        except (OSError, IndexError, ValueError):
-            return 0.0
+        """Seconds this thread has waited for a CPU (Linux schedstat)."""
+        with open("/proc/thread-self/schedstat") as f:
+            return int(f.read().split()[1]) * 1e-9
 
     def one():
-        t = time.perf_counter()
+        w, t = cpu_wait(), time.perf_counter()
         solvers[0].solve()
-        return time.perf_counter() - t
-
-    waits = []
-
-    def solve_in_thread(fm):
-        w = cpu_wait()
-        fm.solve()
-        waits.append(cpu_wait() - w)
+        return time.perf_counter() - t, cpu_wait() - w
 
     def two():
-        threads = [threading.Thread(target=solve_in_thread, args=(fm,)) for fm in solvers]
+        waits = []
+
+        def solve(fm):
+            w = cpu_wait()
+            fm.solve()
+            waits.append(cpu_wait() - w)
+
+        threads = [threading.Thread(target=solve, args=(fm,)) for fm in solvers]
         t = time.perf_counter()
         for th in threads:
             th.start()
         for th in threads:
             th.join()
-        return time.perf_counter() - t
+        return time.perf_counter() - t, statistics.mean(waits)
 
     # Serialised by the GIL two solves take twice one (or more), whatever the
     # machine; on two free cores about as long as one. Other sessions' work
-    # can take the cores away for a while (the kernel shares the CPUs between
-    # sessions, not threads), so rounds are measured until one shows the
-    # speed-up, for up to 45 s: with the GIL held none could.
-    ratios, deadline = [], time.monotonic() + 45
-    while not ratios or (ratios[-1] >= 1.7 and time.monotonic() < deadline):
+    # takes the cores away at times (the kernel shares the CPUs between
+    # sessions, not threads), and then any two threads take nearly twice one:
+    # rounds of five interleaved runs go on until one shows the speed-up, for
+    # up to 45 s (with the GIL held none could). Each round also says how the
+    # runs compare without the time their threads waited for a CPU (the
+    # kernel's schedstat), to tell a busy machine from a held GIL; that figure
+    # is not asserted: a thread waiting for the GIL wakes every 5 ms, and on a
+    # busy machine those wake-ups count as waits too.
+    rounds, deadline = [], time.monotonic() + 45
+    while not rounds or (rounds[-1][0] >= 1.7 and time.monotonic() < deadline):
         ones, twos = [], []
-        waits.clear()
         for _ in range(5):  # interleaved, so that a busy spell hits both
             ones.append(one())
             twos.append(two())
-        ratios.append(statistics.median(twos) / statistics.median(ones))
-        waited = sum(waits) / (2 * sum(twos))
-        print(f"one solve {statistics.median(ones):.3f} s, two threads {statistics.median(twos):.3f} s: "
-              f"ratio {ratios[-1]:.2f} (the threads waited {100 * waited:.0f}% of the time for a CPU)")
-    assert min(ratios) < 1.7, (f"two threads took {min(ratios):.2f} times one solve at best; the machine "
-                               f"was busy: the threads waited {100 * waited:.0f}% of the time for a CPU")
+        wall = statistics.median(t for t, _ in twos) / statistics.median(t for t, _ in ones)
+        given = statistics.median(t - w for t, w in twos) / statistics.median(t - w for t, w in ones)
+        rounds.append((wall, given))
+        print(f"one solve {statistics.median(t for t, _ in ones):.3f} s, two threads "
+              f"{statistics.median(t for t, _ in twos):.3f} s: ratio {wall:.2f} "
+              f"({given:.2f} without the waits for a CPU)")
+    best = min(rounds)
+    assert best[0] < 1.7, (f"two threads took {best[0]:.2f} times one solve at best, {best[1]:.2f} without "
+                           "the time they waited for a CPU: the machine's cores were busy")
     for fm, D in zip(solvers, serial):
         np.testing.assert_array_equal(fm.distances(), D)
 
