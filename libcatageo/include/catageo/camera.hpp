@@ -58,6 +58,16 @@ struct CameraParameters {
   double blind_radius = 0.0;  ///< central blind spot, px about (cx, cy); 0 = none
   double rim_radius = 0.0;    ///< mirror rim, px about (cx, cy); 0 = the whole image
   double floor_height = 0.0;  ///< viewpoint above the floor plane z = h [m]; 0 = unknown
+  /// The robot's forward (the robot frame's x), in degrees counter-clockwise
+  /// from the top of the image as it is displayed; 0 = the top of the image.
+  double forward_angle = 0.0;
+  /// The robot's or camera's own body as seen in the image (chassis, mast,
+  /// cables, struts): CV_8U of image_size, non-zero = body; empty = none.
+  /// Never free space; with the blind spot, the robot's footprint.
+  cv::Mat body_mask;
+  /// Where body_mask was read from, as the calibration file wrote it (kept
+  /// when the calibration is written back).
+  std::string body_mask_file;
 };
 
 /// A calibrated central catadioptric camera. Immutable and cheap to copy;
@@ -131,6 +141,10 @@ class CATAGEO_EXPORT UnifiedCamera {
   double horizonRadius() const;
   /// The image domain as an 8-bit mask (255 = inMirror).
   cv::Mat domainMask() const;
+  /// The robot's footprint in the image: the blind spot and the body mask
+  /// (CV_8U, 255 = footprint), within the image.
+  cv::Mat footprintMask() const;
+  bool hasBodyMask() const noexcept { return !p_.body_mask.empty(); }
 
  private:
   void distort(const cv::Vec2d& m, cv::Vec2d& md, cv::Matx22d* dmd_dm) const;
@@ -157,5 +171,32 @@ struct CATAGEO_EXPORT FloorPlane {
 CATAGEO_EXPORT bool floorPoint(const UnifiedCamera& camera, const FloorPlane& floor,
                                const cv::Vec2d& u, cv::Vec3d& X,
                                cv::Matx32d* dX_du = nullptr);
+
+/// The robot frame, in which every floor output is given (docs/planning.md):
+/// origin on the floor below the viewpoint, z up (against the floor's
+/// normal), x forward (toward the top of the image, turned by the
+/// calibration's forward_angle), y to the robot's left (toward the image's
+/// left); metres. The image shows the floor as seen from above, not
+/// mirrored. A rigid transform of the sphere frame:
+///   X_robot = robot_R_sphere (X_sphere - origin).
+struct CATAGEO_EXPORT RobotFrame {
+  cv::Matx33d robot_R_sphere = cv::Matx33d::eye();  ///< rows: the robot's axes in the sphere frame
+  cv::Vec3d origin{0.0, 0.0, 0.0};                 ///< the foot of the viewpoint, sphere frame [m]
+
+  /// The robot frame of a camera over its floor.
+  static RobotFrame of(const UnifiedCamera& camera, const FloorPlane& floor);
+  cv::Vec3d toRobot(const cv::Vec3d& X_sphere) const { return robot_R_sphere * (X_sphere - origin); }
+  cv::Vec3d toSphere(const cv::Vec3d& X_robot) const { return robot_R_sphere.t() * X_robot + origin; }
+};
+
+/// The floor point (x, y) of the robot frame [m] seen at pixel u; false
+/// where floorPoint() is.
+CATAGEO_EXPORT bool pixelToRobot(const UnifiedCamera& camera, const FloorPlane& floor, const cv::Vec2d& u,
+                                 cv::Vec2d& xy);
+
+/// The pixel where floor point (x, y) of the robot frame is seen; false
+/// where the camera does not see it (beyond the horizon or behind).
+CATAGEO_EXPORT bool robotToPixel(const UnifiedCamera& camera, const FloorPlane& floor, const cv::Vec2d& xy,
+                                 cv::Vec2d& u);
 
 }  // namespace catageo
