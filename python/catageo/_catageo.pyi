@@ -66,6 +66,9 @@ class CameraParameters:
     blind_radius: float
     rim_radius: float
     floor_height: float
+    forward_angle: float
+    body_mask: NDArray[np.uint8] | None
+    body_mask_file: str
     def __init__(
         self,
         image_size: _Size = (0, 0),
@@ -125,10 +128,24 @@ class Camera:
     def radius(self, uv: ArrayLike) -> Any: ...
     def in_mirror(self, uv: ArrayLike) -> Any: ...
     def domain_mask(self) -> NDArray[np.uint8]: ...
+    def footprint_mask(self) -> NDArray[np.uint8]: ...
+    @property
+    def has_body_mask(self) -> bool: ...
     def floor_points(self, uv: ArrayLike, floor: FloorPlane | None = None, jacobian: bool = False) -> Any: ...
 
 UnifiedCamera = Camera
 
+class RobotFrame:
+    robot_R_sphere: _Floats
+    origin: tuple[float, float, float]
+    def __init__(self) -> None: ...
+    @staticmethod
+    def of(camera: Camera, floor: FloorPlane) -> RobotFrame: ...
+    def to_robot(self, X_sphere: ArrayLike) -> Any: ...
+    def to_sphere(self, X_robot: ArrayLike) -> Any: ...
+
+def pixel_to_robot(camera: Camera, floor: FloorPlane, uv: ArrayLike) -> Any: ...
+def robot_to_pixel(camera: Camera, floor: FloorPlane, xy: ArrayLike) -> Any: ...
 def floor_point(camera: Camera, floor: FloorPlane, uv: ArrayLike, jacobian: bool = False) -> Any: ...
 
 # --- calibration.hpp ---------------------------------------------------------
@@ -382,8 +399,23 @@ def distance(camera: Camera, sources: ArrayLike | None = None, metric: str = "sp
 
 # --- freespace.hpp -----------------------------------------------------------
 
+class ColourMetric(enum.Enum):
+    paper = 0
+    quasi_invariant = 1
+
 class FreeSpaceOptions:
     colour: ColourMetricOptions
+    colour_metric: ColourMetric
+    intensity_weight: float
+    appearance_weight: float
+    appearance_scale: float
+    texture_damping: float
+    non_floor_likelihood: float
+    non_floor_appearance: float
+    competing_limit: float
+    median_size: int
+    competing_front: int
+    margin: int
     hybrid_lambda: float
     seed_margin: float
     threshold: float
@@ -397,6 +429,7 @@ class ThresholdMethod(enum.Enum):
     given = 0
     valley = 1
     otsu = 2
+    competing_fronts = 3
 
 class ThresholdChoice:
     @property
@@ -419,6 +452,14 @@ class FreeSpace:
     def confidence(self) -> float: ...
     @property
     def warnings(self) -> list[str]: ...
+    @property
+    def floor_likelihood(self) -> NDArray[np.float32] | None: ...
+    @property
+    def non_floor_distance(self) -> NDArray[np.float32] | None: ...
+    @property
+    def seeds_used(self) -> int: ...
+    @property
+    def seeds_dropped(self) -> int: ...
     @property
     def outlines(self) -> list[_Floats]: ...
     @property

@@ -57,7 +57,8 @@ std::string describe(const CameraParameters& p) {
     << ", fy=" << p.fy << ", cx=" << p.cx << ", cy=" << p.cy << ", skew=" << p.skew << ", distortion=("
     << p.distortion[0] << ", " << p.distortion[1] << ", " << p.distortion[2] << ", " << p.distortion[3]
     << "), blind_radius=" << p.blind_radius << ", rim_radius=" << p.rim_radius
-    << ", floor_height=" << p.floor_height;
+    << ", floor_height=" << p.floor_height << ", forward_angle=" << p.forward_angle
+    << (p.body_mask.empty() ? "" : ", body_mask=...");
   return s.str();
 }
 
@@ -135,6 +136,18 @@ void bindCamera(py::module_& m) {
       .def_readwrite("rim_radius", &CameraParameters::rim_radius, "mirror rim, px about (cx, cy); 0 = the whole image")
       .def_readwrite("floor_height", &CameraParameters::floor_height,
                      "viewpoint above the floor plane z = h [m]; 0 = unknown")
+      .def_readwrite("forward_angle", &CameraParameters::forward_angle,
+                     "the robot's forward, degrees counter-clockwise from the top of the image; 0 = the top")
+      .def_property(
+          "body_mask",
+          [](const CameraParameters& p) -> py::object {
+            if (p.body_mask.empty()) return py::none();
+            return arrayFromMat(p.body_mask.clone());
+          },
+          [](CameraParameters& p, ArrayLike mask) { p.body_mask = optionalMatArg(mask, "body_mask", maskSpec()).mat.clone(); },
+          "the robot's own body in the image (H x W uint8, non-zero = body; a copy), or None")
+      .def_readwrite("body_mask_file", &CameraParameters::body_mask_file,
+                     "where body_mask was read from, as the calibration file wrote it")
       .def("__repr__", [](const CameraParameters& p) { return "CameraParameters(" + describe(p) + ")"; });
 
   py::class_<FloorPlane> floor_plane(m, "FloorPlane",
@@ -171,7 +184,9 @@ void bindCamera(py::module_& m) {
                   py::arg("fx"), py::arg("fy"), py::arg("principal_point"), py::arg("image_size"),
                   "A camera in the paper's notation: projection centre N = (0, 0, n) and image plane z = v\n"
                   "of the unit sphere's frame, so xi = -n and normalised coordinates scale by (v - n).")
-      .def_property_readonly("parameters", &UnifiedCamera::parameters, "CameraParameters (a copy)")
+      .def_property_readonly(
+          "parameters", [](const UnifiedCamera& c) { return c.parameters(); },  // a copy: cameras are immutable
+          "CameraParameters (a copy)")
       .def_property_readonly("xi", &UnifiedCamera::xi, "The mirror parameter xi.")
       .def_property_readonly("image_size", &UnifiedCamera::imageSize, "(width, height) [px]")
       .def_property_readonly("principal_point", &UnifiedCamera::principalPoint, "(cx, cy) [px]")
@@ -219,6 +234,10 @@ void bindCamera(py::module_& m) {
           "domain_mask", [](const UnifiedCamera& c) { return arrayFromMat(c.domainMask()); },
           "The image domain as an H x W uint8 mask (255 = in_mirror).")
       .def(
+          "footprint_mask", [](const UnifiedCamera& c) { return arrayFromMat(c.footprintMask()); },
+          "The robot's footprint in the image: the blind spot and the body mask (H x W uint8, 255).")
+      .def_property_readonly("has_body_mask", &UnifiedCamera::hasBodyMask, "The calibration has a body mask.")
+      .def(
           "floor_points",
           [](const UnifiedCamera& c, ArrayLike uv, const std::optional<FloorPlane>& floor, bool jacobian) {
             return floorPoints(c, floor ? *floor : FloorPlane::of(c), uv, jacobian);
@@ -249,6 +268,62 @@ void bindCamera(py::module_& m) {
           << "), height=" << f.height << ", max_radius=" << f.max_radius << ")";
         return s.str();
       });
+
+  py::class_<RobotFrame>(m, "RobotFrame",
+                         "The robot frame of every floor output: origin on the floor below the viewpoint, z up,\n"
+                         "x forward (toward the top of the image, turned by forward_angle), y to the robot's\n"
+                         "left; metres. X_robot = robot_R_sphere (X_sphere - origin).")
+      .def(py::init<>())
+      .def_static("of", &RobotFrame::of, py::arg("camera"), py::arg("floor"), "The robot frame of a camera over its floor.")
+      .def_readwrite("robot_R_sphere", &RobotFrame::robot_R_sphere, "rows: the robot's axes in the sphere frame (3 x 3)")
+      .def_readwrite("origin", &RobotFrame::origin, "the foot of the viewpoint, sphere frame [m]")
+      .def(
+          "to_robot",
+          [](const RobotFrame& f, ArrayLike X) {
+            return mapPoints<3, 3>(X, "X_sphere", [&](const double* x, double* y, double*) {
+              const cv::Vec3d r = f.toRobot({x[0], x[1], x[2]});
+              std::copy(r.val, r.val + 3, y);
+              return true;
+            });
+          },
+          py::arg("X_sphere"), "Points (one (x, y, z) or N x 3) of the sphere frame in the robot frame.")
+      .def(
+          "to_sphere",
+          [](const RobotFrame& f, ArrayLike X) {
+            return mapPoints<3, 3>(X, "X_robot", [&](const double* x, double* y, double*) {
+              const cv::Vec3d r = f.toSphere({x[0], x[1], x[2]});
+              std::copy(r.val, r.val + 3, y);
+              return true;
+            });
+          },
+          py::arg("X_robot"), "Points (one (x, y, z) or N x 3) of the robot frame in the sphere frame.");
+
+  m.def(
+      "pixel_to_robot",
+      [](const UnifiedCamera& camera, const FloorPlane& floor, ArrayLike uv) {
+        return mapPoints<2, 2>(uv, "uv", [&](const double* u, double* xy, double*) {
+          cv::Vec2d r;
+          if (!pixelToRobot(camera, floor, {u[0], u[1]}, r)) return false;
+          std::copy(r.val, r.val + 2, xy);
+          return true;
+        });
+      },
+      py::arg("camera"), py::arg("floor"), py::arg("uv"),
+      "The floor points (x, y) of the robot frame [m] seen at pixels (one (u, v) or N x 2); NaN\n"
+      "where there is no floor point.");
+  m.def(
+      "robot_to_pixel",
+      [](const UnifiedCamera& camera, const FloorPlane& floor, ArrayLike xy) {
+        return mapPoints<2, 2>(xy, "xy", [&](const double* x, double* u, double*) {
+          cv::Vec2d r;
+          if (!robotToPixel(camera, floor, {x[0], x[1]}, r)) return false;
+          std::copy(r.val, r.val + 2, u);
+          return true;
+        });
+      },
+      py::arg("camera"), py::arg("floor"), py::arg("xy"),
+      "The pixels where floor points (x, y) of the robot frame [m] are seen; NaN where the camera\n"
+      "does not see them.");
 
   m.def("floor_point", &floorPoints, py::arg("camera"), py::arg("floor"), py::arg("uv"), py::arg("jacobian") = false,
         "The floor points X = h s / (n . s) seen at pixels uv (one (u, v) or N x 2), NaN where not\n"

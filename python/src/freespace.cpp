@@ -46,6 +46,11 @@ const char* const kExtractDoc =
 }  // namespace
 
 void bindFreeSpace(py::module_& m) {
+  py::enum_<ColourMetric>(m, "ColourMetric", "The edge metric of free space.")
+      .value("paper", ColourMetric::Paper, "Di Zenzo's tensor of the channels, as in the paper")
+      .value("quasi_invariant", ColourMetric::QuasiInvariant,
+             "photometric quasi-invariant derivatives (shadow-shading variant damped)");
+
   py::class_<FreeSpaceOptions>(m, "FreeSpaceOptions", "Options of free_space (keywords: the fields).")
       .def(py::init([](const py::kwargs& kwargs) {
         py::object o = py::cast(FreeSpaceOptions{});
@@ -54,6 +59,26 @@ void bindFreeSpace(py::module_& m) {
       }))
       .def_readwrite("colour", &FreeSpaceOptions::colour,
                      "ColourMetricOptions of Gc (default: sigmas 1.5, epsilon 1e-8, scale 1, max_anisotropy 3)")
+      .def_readwrite("colour_metric", &FreeSpaceOptions::colour_metric, "ColourMetric (quasi_invariant)")
+      .def_readwrite("intensity_weight", &FreeSpaceOptions::intensity_weight,
+                     "share of the shadow-shading direction in the quasi-invariant tensor (0.3)")
+      .def_readwrite("appearance_weight", &FreeSpaceOptions::appearance_weight,
+                     "cost per pixel of crossing what does not look like floor; < 0 automatic (-1)")
+      .def_readwrite("appearance_scale", &FreeSpaceOptions::appearance_scale,
+                     "scale of the floor likelihood's blur [px] (2)")
+      .def_readwrite("texture_damping", &FreeSpaceOptions::texture_damping,
+                     "edges between two floor-like sides cost this share of an edge (0.1)")
+      .def_readwrite("non_floor_likelihood", &FreeSpaceOptions::non_floor_likelihood,
+                     "below this floor likelihood pixels start the non-floor front too (0.05)")
+      .def_readwrite("non_floor_appearance", &FreeSpaceOptions::non_floor_appearance,
+                     "the non-floor front's share of appearance_weight (0)")
+      .def_readwrite("competing_limit", &FreeSpaceOptions::competing_limit,
+                     "with the competing front, the floor front also stops here (Dc units) (0.4)")
+      .def_readwrite("median_size", &FreeSpaceOptions::median_size,
+                     "median filter before the edges [px, odd]; 0 or 1 = none (5)")
+      .def_readwrite("competing_front", &FreeSpaceOptions::competing_front,
+                     "a non-floor front from above the horizon: 1 on, 0 off, -1 automatic (-1)")
+      .def_readwrite("margin", &FreeSpaceOptions::margin, "free space ends this far inside the boundary [px] (1)")
       .def_readwrite("hybrid_lambda", &FreeSpaceOptions::hybrid_lambda,
                      "> 0: the hybrid metric Gs + lambda T instead of Gc (0)")
       .def_readwrite("seed_margin", &FreeSpaceOptions::seed_margin, "seed ring radius beyond the blind spot [px] (4)")
@@ -77,7 +102,9 @@ void bindFreeSpace(py::module_& m) {
   py::enum_<ThresholdMethod>(m, "ThresholdMethod", "How the free-space threshold was chosen.")
       .value("given", ThresholdMethod::Given, "FreeSpaceOptions.threshold")
       .value("valley", ThresholdMethod::Valley, "the first valley of the Dc histogram after the floor's peak")
-      .value("otsu", ThresholdMethod::Otsu, "no valley: Otsu's split of the reached distances");
+      .value("otsu", ThresholdMethod::Otsu, "no valley: Otsu's split of the reached distances")
+      .value("competing_fronts", ThresholdMethod::CompetingFronts,
+             "no threshold: each pixel to the first of the floor and non-floor fronts");
 
   py::class_<ThresholdChoice>(m, "ThresholdChoice", "A threshold of Dc and how it was found.")
       .def_readonly("threshold", &ThresholdChoice::threshold, "the threshold")
@@ -102,6 +129,22 @@ void bindFreeSpace(py::module_& m) {
       .def_readonly("confidence", &FreeSpace::confidence,
                     "how clearly the threshold separates floor from the rest, in [0, 1]")
       .def_readonly("warnings", &FreeSpace::warnings, "what a user should know (a list of str)")
+      .def_property_readonly(
+          "floor_likelihood",
+          [](const FreeSpace& f) -> py::object {
+            if (f.floor_likelihood.empty()) return py::none();
+            return arrayFromMat(f.floor_likelihood);
+          },
+          "H x W float32 floor likelihood in [0, 1] when the appearance model is on, else None")
+      .def_property_readonly(
+          "non_floor_distance",
+          [](const FreeSpace& f) -> py::object {
+            if (f.non_floor_distance.empty()) return py::none();
+            return arrayFromMat(f.non_floor_distance);
+          },
+          "H x W float32 distance of the non-floor front (NaN where not computed) when on, else None")
+      .def_readonly("seeds_used", &FreeSpace::seeds_used, "seed-ring pixels used")
+      .def_readonly("seeds_dropped", &FreeSpace::seeds_dropped, "seed-ring pixels dropped as not floor-like")
       .def_property_readonly(
           "outlines", [](const FreeSpace& f) { return polylines(f.outlines); },
           "outer boundaries: a list of N x 2 arrays [px]")

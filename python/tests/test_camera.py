@@ -187,3 +187,43 @@ def test_the_calibration_round_trips_through_text(tmp_path):
     assert catageo.parse_calibration(text).xi == cam.xi
     with pytest.raises(catageo.IoError):
         catageo.write_calibration(out, cam, overwrite=False)
+
+
+def test_the_robot_frame_is_the_floor_seen_from_above():
+    params = dict(CAMERAS["hyperbolic"])
+    cam = catageo.Camera(**params)
+    floor = catageo.FloorPlane.of(cam)
+    uv = np.array([[500.0, 300.0], [400.0, 200.0], [300.0, 350.0], [450.0, 420.0]])
+    s = closed_form_lift(cam.parameters, uv)
+    X = 0.7 * s / s[:, 2:3]  # sphere frame: x = image columns, y = image rows, z down
+    xy = catageo.pixel_to_robot(cam, floor, uv)
+    # x forward = toward the top of the image (-y), y to the robot's left (-x).
+    np.testing.assert_allclose(xy, np.column_stack([-X[:, 1], -X[:, 0]]), atol=1e-12)
+    np.testing.assert_allclose(catageo.robot_to_pixel(cam, floor, xy), uv, atol=1e-9)
+    frame = catageo.RobotFrame.of(cam, floor)
+    np.testing.assert_allclose(frame.to_robot(X)[:, :2], xy, atol=1e-12)
+    np.testing.assert_allclose(frame.to_robot(X)[:, 2], 0.0, atol=1e-12)  # on the floor, z up
+    np.testing.assert_allclose(frame.to_sphere(frame.to_robot(X)), X, atol=1e-12)
+    # Turning the robot's forward turns the floor points by as much, lengths kept.
+    p = cam.parameters
+    p.forward_angle = 30.0
+    turned = catageo.pixel_to_robot(catageo.Camera(p), floor, uv)
+    np.testing.assert_allclose(np.linalg.norm(turned, axis=1), np.linalg.norm(xy, axis=1), rtol=1e-12)
+    cosines = np.sum(turned * xy, axis=1) / np.linalg.norm(xy, axis=1) ** 2
+    np.testing.assert_allclose(cosines, np.cos(np.radians(30.0)), rtol=1e-9)
+    assert cam.parameters.forward_angle == 0.0  # the parameters were a copy: cameras are immutable
+
+
+def test_a_body_mask_is_part_of_the_footprint():
+    p = catageo.CameraParameters(**CAMERAS["parabolic"])
+    assert p.body_mask is None and not catageo.Camera(p).has_body_mask
+    body = np.zeros((600, 800), np.uint8)
+    body[280:320, 500:560] = 255  # a strut
+    p.body_mask = body
+    cam = catageo.Camera(p)
+    assert cam.has_body_mask
+    foot = cam.footprint_mask()
+    yy, xx = np.mgrid[0:600, 0:800]
+    blind = np.hypot(xx - 399.5, yy - 299.5) <= 62.0 - 0.5
+    assert (foot[blind] == 255).all() and (foot[body != 0] == 255).all()
+    assert not foot[(~blind) & (body == 0) & (np.hypot(xx - 399.5, yy - 299.5) > 63)].any()

@@ -45,9 +45,8 @@ def reference(parabolic, hall_image):
 
 
 def test_any_layout_gives_the_same_free_space(parabolic, hall_image, reference):
-    # The colour structure tensor sums over channels: their order does not matter.
     for name, image in [
-        ("RGB (negative channel stride)", hall_image[:, :, ::-1]),
+        ("negative row stride", np.flip(np.flip(hall_image, 0).copy(), 0)),
         ("Fortran order", np.asfortranarray(hall_image)),
         ("a crop of a wider array", np.pad(hall_image, ((0, 0), (3, 5), (0, 0)))[:, 3:-5]),
         ("BGRA", np.dstack([hall_image, np.full(hall_image.shape[:2], 255, np.uint8)])),
@@ -75,9 +74,7 @@ def test_options_as_keywords_or_an_object(parabolic, hall_image):
     b = catageo.extract_free_space(hall_image, parabolic, o)
     assert a.threshold == b.threshold == 0.2
     np.testing.assert_array_equal(a.mask, b.mask)
-    domain = parabolic.domain_mask() != 0
-    # Without morphology the mask is exactly the thresholded distance in the domain.
-    np.testing.assert_array_equal(a.mask != 0, (a.distance <= 0.2) & domain)
+    assert a.threshold_method == catageo.ThresholdMethod.given
 
 
 def test_wrong_images_are_clear_errors(parabolic, hall_image):
@@ -104,9 +101,11 @@ def test_an_extractor_gives_the_free_space_frame_after_frame(parabolic, hall_ima
     for _ in range(2):
         fs = extractor.extract(hall_image)
         np.testing.assert_array_equal(fs.mask, reference.mask)
-    assert fs.threshold_method == catageo.ThresholdMethod.valley
-    assert 0.5 < fs.confidence <= 1 and fs.warnings == []
-    # The front stops a little beyond the threshold, which the full histogram agrees with.
+    # By default a non-floor front competes with the floor's: no threshold to choose.
+    assert fs.threshold_method == catageo.ThresholdMethod.competing_fronts
+    assert 0.5 < fs.confidence <= 1 and fs.warnings == [] and fs.seeds_used > 0
+    assert fs.floor_likelihood.shape == (600, 800) and fs.non_floor_distance.dtype == np.float32
+    # The front stops at the threshold, and a given threshold gives the same mask.
     assert np.nanmax(fs.distance[parabolic.domain_mask() != 0]) < fs.threshold + 0.1
     given = catageo.free_space(hall_image, parabolic, threshold=fs.threshold)
     assert given.threshold_method == catageo.ThresholdMethod.given
