@@ -3,6 +3,7 @@ add_library(catageo SHARED
   src/error.cpp
   src/camera.cpp
   src/calibration.cpp
+  src/mirror_fit.cpp
   src/metric.cpp
   src/mesh.cpp
   src/mesh_cdt.cpp

@@ -9,6 +9,7 @@
 #include <catageo/io.hpp>
 
 #include <gtest/gtest.h>
+#include <opencv2/imgcodecs.hpp>
 
 #include <algorithm>
 #include <cstdio>
@@ -142,4 +143,30 @@ TEST(MalformedCalibration, TheTableListsEveryFileOfTheCorpus) {
     EXPECT_TRUE(std::any_of(all.begin(), all.end(), [&](const BadCalibration& c) { return name == c.file; })) << name;
   }
   EXPECT_EQ(files, catageo::test::badCalibrations().size());
+}
+
+TEST(MirrorFit, FindsTheRimAndBlindSpotOfTheRenders) {
+  // The renders' calibrations are exact (centre, rim); their blind radius
+  // is the mast's top edge plus a 3 px margin. The fit misses on two
+  // scenes: the corridor, whose straight walls outvote the mirror's
+  // circles, and the crossroads, whose rim lies against a sky gradient
+  // (docs/camera.md).
+  const std::string scenes = std::string(CATAGEO_SAMPLE_DATA) + "/scenes/";
+  for (const char* name : {"obstacles_indoor_parabolic", "obstacles_outdoor_hyperbolic", "tuning/office_doorway_tiles",
+                           "tuning/street_sun_parabolic", "tuning/lobby_glossy_grey", "tuning/corridor_crop_carpet",
+                           "tuning/warehouse_1280_hyperbolic", "tuning/rover_workshop_planks",
+                           "tuning/tabletop_mat_body"}) {
+    const UnifiedCamera cam = readCalibration(scenes + name + ".yaml");
+    cv::Mat image = cv::imread(scenes + name + ".png", cv::IMREAD_UNCHANGED);
+    if (image.empty()) image = cv::imread(scenes + name + ".jpg", cv::IMREAD_UNCHANGED);
+    ASSERT_FALSE(image.empty()) << name;
+    const MirrorFit f = fitMirror(image);
+    const CameraParameters& p = cam.parameters();
+    EXPECT_LT(std::hypot(f.centre.x - p.cx, f.centre.y - p.cy), 0.5) << name;
+    EXPECT_NEAR(f.rim_radius, p.rim_radius, 0.5) << name;
+    EXPECT_NEAR(f.blind_radius, p.blind_radius - 3.0, 1.5) << name;
+    EXPECT_GT(f.rim_support, 0.8) << name;
+  }
+  EXPECT_THROW(fitMirror(cv::Mat(300, 400, CV_8UC3, cv::Scalar(90, 90, 90))), DataError);  // nothing to find
+  EXPECT_THROW(fitMirror(cv::Mat()), DataError);
 }

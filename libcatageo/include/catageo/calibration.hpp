@@ -44,6 +44,24 @@ CATAGEO_EXPORT UnifiedCamera parseCalibration(const std::string& text, const std
 /// The camera in catageo's own YAML format.
 CATAGEO_EXPORT std::string formatCalibration(const UnifiedCamera& camera);
 
+/// The mirror's circles as an image shows them: the rim (the mirror's outer
+/// edge) and the central blind spot (the camera's own reflection), about
+/// one centre. For calibrations that carry no radii (OpenCV omnidir,
+/// Kalibr) and for checking a principal point.
+struct MirrorFit {
+  cv::Point2d centre;         ///< the rim's centre [px]
+  double rim_radius = 0.0;    ///< [px]
+  double blind_radius = 0.0;  ///< [px], 0 when no blind spot stands out
+  double rim_support = 0.0;   ///< share of the rim's circumference with an edge on it, in [0, 1]
+  double blind_contrast = 0.0;  ///< the blind spot's edge strength against the mean edge strength
+};
+
+/// Fits the rim circle (strong edges on a large circle, which may run off
+/// the image) and the blind spot (the strongest circular edge about the
+/// rim's centre within 45 % of its radius) of a catadioptric image.
+/// Throws DataError when the image shows no circle it can trust.
+CATAGEO_EXPORT MirrorFit fitMirror(cv::InputArray image);
+
 /// Writes the camera in catageo's own format, atomically.
 CATAGEO_EXPORT void writeCalibration(const std::string& path, const UnifiedCamera& camera,
                                      bool overwrite = true);
