@@ -53,6 +53,29 @@ def geometric_clearance(scene, X):
     return d
 
 
+def label_clearance(camera, label, X, near=0.1):
+    """Distance [m] on the floor from points X to the outline of the
+    ray-traced free-space label (midpoints of free/non-free pixel pairs, the
+    robot's footprint excluded), and the largest floor size [m] of a pixel
+    on that outline within `near` of the nearest: the outline is known to
+    that resolution."""
+    p = camera.parameters
+    f = label != 0
+    rows, cols = np.nonzero(f[:, 1:] != f[:, :-1])
+    a = np.column_stack([cols + 0.5, rows])
+    rows, cols = np.nonzero(f[1:, :] != f[:-1, :])
+    b = np.column_stack([cols, rows + 0.5])
+    B = np.vstack([a, b]).astype(float)
+    B = B[np.hypot(B[:, 0] - p.cx, B[:, 1] - p.cy) > p.blind_radius + 3]  # the footprint is free
+    B = B[closed_form_lift(p, B)[:, 2] > 0.01]  # on the floor, below the horizon
+    XB = floor_of(camera, B)[:, :2]
+    pixel = np.maximum(np.linalg.norm(floor_of(camera, B + [1, 0])[:, :2] - XB, axis=1),
+                       np.linalg.norm(floor_of(camera, B + [0, 1])[:, :2] - XB, axis=1))
+    D = np.linalg.norm(np.asarray(X)[:, None, :2] - XB[None, :, :], axis=2)
+    d = D.min(axis=1)
+    return d, np.where(D <= d[:, None] + near, pixel[None, :], 0).max(axis=1)
+
+
 def test_the_plan_on_the_hall_goes_from_start_to_goal(path, free):
     assert path.metric == catageo.PathMetric.floor  # 'riemannian' with floor_height: the floor metric
     assert path.pixels.shape == (len(path), 2) and len(path) > 100
@@ -74,7 +97,7 @@ def test_the_path_figures_follow_from_its_points(parabolic, path):
     assert ((path.speed >= 0.05) & (path.speed <= 1)).all()
 
 
-def test_the_clearance_is_within_the_scene_geometry(scene, parabolic, path):
+def test_the_clearance_is_within_the_scene_geometry(scene, parabolic, hall_label, path):
     # The scene's start and goal (metres) are the pixels the example plans between.
     np.testing.assert_allclose(floor_of(parabolic, [START, GOAL])[:, :2], [scene["start"], scene["goal"]], atol=0.02)
     truth = geometric_clearance(scene, path.floor)
@@ -82,8 +105,13 @@ def test_the_clearance_is_within_the_scene_geometry(scene, parabolic, path):
     # F1 is the distance to the free space's boundary: never beyond the
     # obstacles, up to the mesh's resolution (a few centimetres here).
     assert (path.clearance_m <= truth + 0.05).all()
-    # Where the path passes closest, nothing hides the floor: the two agree.
-    assert path.min_clearance_m == pytest.approx(truth.min(), abs=0.05)
+    # The free space is the floor the camera sees: the obstacles and the floor
+    # they hide. F1 is the distance to the outline of the ray-traced label,
+    # within 1.5 px on the floor (the outline simplified within 1 px, pixel
+    # centres half a pixel inside it).
+    exact, pixel = label_clearance(parabolic, hall_label, path.floor)
+    assert (np.abs(path.clearance_m - exact) <= 1.5 * pixel).all()
+    assert path.min_clearance_m == pytest.approx(exact.min(), abs=0.01)
 
 
 def test_riemannian_paths_keep_at_least_the_euclidean_clearance(parabolic, free, path):
@@ -125,10 +153,10 @@ def test_options_as_keywords_or_an_object_plan_alike(parabolic, free):
 
 def test_planning_errors_say_why(parabolic, free):
     reasons = catageo.PlanningErrorReason
-    with pytest.raises(catageo.PlanningError) as e:
-        catageo.plan(free, parabolic, (399.5, 299.5), GOAL)
-    assert e.value.reason == reasons.start_not_free and "blind spot" in str(e.value)
     box = parabolic.project([1.2, 0.05, 0.7])  # the middle of a box standing on the floor
+    with pytest.raises(catageo.PlanningError) as e:
+        catageo.plan(free, parabolic, tuple(box), GOAL)
+    assert e.value.reason == reasons.start_not_free
     with pytest.raises(catageo.PlanningError) as e:
         catageo.plan(free, parabolic, START, tuple(box))
     assert e.value.reason == reasons.goal_not_free and e.value.reason == catageo.PlanningError.Reason.goal_not_free
@@ -165,11 +193,12 @@ def test_planners_share_one_free_space_mesh(scene, parabolic, free, path):
     assert F1.shape == (space.mesh.vertex_count,) and not F1.flags.writeable
     assert (F1[space.mesh.boundary_vertices()] == 0).all()
     # The exact clearance is the distance to the free space's boundary: never
-    # beyond the scene's obstacles and walls, and close to them where nothing
-    # hides the floor (the path's narrowest point).
+    # beyond the scene's obstacles and walls, and the distance to the outline
+    # of the ray-traced label within 1.5 px.
     c = space.clearance_at(path.pixels, "floor")
     truth = geometric_clearance(scene, path.floor)
-    assert (c <= truth + 0.03).all() and c.min() == pytest.approx(truth.min(), abs=0.03)
+    exact, pixel = label_clearance(parabolic, free, path.floor)
+    assert (c <= truth + 0.03).all() and (np.abs(c - exact) <= 1.5 * pixel).all()
     solver = space.solver("euclidean")
     solver.add_source_point(START)
     assert solver.solve().accepted > 0
