@@ -12,6 +12,7 @@ add_library(catageo SHARED
   src/views.cpp
   src/io.cpp
   src/image_header.cpp
+  src/decode_guard.cpp
 )
 add_library(catageo::catageo ALIAS catageo)
 

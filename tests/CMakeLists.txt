@@ -14,9 +14,12 @@ add_executable(catageo_tests
   test_stress.cpp
   test_threads.cpp
   test_io.cpp
+  test_decode_guard.cpp
+  ${PROJECT_SOURCE_DIR}/libcatageo/src/decode_guard.cpp  # internal: tested from its source
 )
 target_link_libraries(catageo_tests PRIVATE catageo::catageo opencv_ccalib opencv_calib3d
   GTest::gtest GTest::gtest_main)
+target_include_directories(catageo_tests PRIVATE ${PROJECT_SOURCE_DIR}/libcatageo/src)
 target_compile_definitions(catageo_tests PRIVATE
   CATAGEO_TEST_DATA="${CMAKE_CURRENT_SOURCE_DIR}/data"
   CATAGEO_SAMPLE_DATA="${PROJECT_SOURCE_DIR}/data")
