@@ -38,7 +38,7 @@ inline const std::vector<BadCalibration>& badCalibrations() {
       {"unknown_format.yaml", "", "unknown calibration format"},
       {"empty.yaml", "", "empty"},
       {"not_yaml.yaml", "", "not a valid YAML"},
-      {"yaml_too_deep.yaml", "", "nested more than 499 levels deep"},
+      {"yaml_too_deep.yaml", "", "nested more than 64 levels deep"},
       {"binary.yaml", "", "a binary file"},
       {"truncated.xml", "", "not a valid OpenCV XML file: line 3: Start-end tags mismatch"},
       {"omnidir_no_matrix.xml", "camera_matrix", "missing"},
@@ -51,6 +51,19 @@ inline const std::vector<BadCalibration>& badCalibrations() {
       {"omnidir_no_size.yaml", "image_height", "missing"},
       {"kalibr_huge_resolution.yaml", "cam0.resolution", "must be two positive integers"},
       {"huge_image.yaml", "", "100000x100000 is over the limit of 67108864 pixels; set CATAGEO_MAX_PIXELS"},
+      // YAML aliases: a cycle (overflowed the stack) and a bomb (9^9 values).
+      {"yaml_alias_cycle.yaml", "", "an alias refers to a node that contains it (line 1)"},
+      {"yaml_alias_bomb.yaml", "", "expands to more than 100000 values (aliases included)"},
+      {"yaml_duplicate_key.yaml", "fx", "given twice (lines 5 and 9)"},
+      {"xml_duplicate_key.xml", "xi", "given twice (lines 5 and 9)"},
+      // Parameters every reader accepts but no camera has.
+      {"fx_huge.yaml", "fx", "a pixel at the principal point spans"},
+      {"fx_denormal.yaml", "fx", "a pixel at the principal point spans"},
+      {"skew_huge.yaml", "skew", "a pixel at the principal point spans"},
+      {"cx_outside_image.yaml", "cx", "the principal point (1000000, 299.5) is outside the 800x600 image"},
+      {"xi_huge.yaml", "xi", "lifts only the pixels within"},
+      {"image_one_row.yaml", "image_height", "must be at least 2 pixels (the image is 100000x1)"},
+      {"distortion_folds.yaml", "distortion", "the image domain is empty"},
   };
   return all;
 }

@@ -3,6 +3,8 @@
 // Calibration files in the three formats, round trips, and malformed files
 // rejected with a message naming the file, the field and the problem.
 #include "bad_calibrations.hpp"
+#include "endless_fifo.hpp"
+#include "error_message.hpp"
 
 #include <catageo/calibration.hpp>
 #include <catageo/error.hpp>
@@ -13,6 +15,7 @@
 #include <algorithm>
 #include <cstdio>
 #include <filesystem>
+#include <functional>
 
 using namespace catageo;
 
@@ -62,9 +65,9 @@ TEST(Calibration, ReadsOpenCVOmnidirYamlAndXml) {
   }
 }
 
-TEST(Calibration, ReadsKalibrCamchainFirstCamera) {
+TEST(Calibration, ReadsTheNamedCameraOfAKalibrCamchain) {
   CalibrationFormat f{};
-  const UnifiedCamera cam = readCalibration(kData + "/kalibr_camchain.yaml", &f);
+  const UnifiedCamera cam = readCalibration(kData + "/kalibr_camchain.yaml", CalibrationOptions{"cam0"}, &f);
   EXPECT_EQ(f, CalibrationFormat::Kalibr);
   const CameraParameters& p = cam.parameters();
   EXPECT_EQ(p.image_size, cv::Size(752, 480));
@@ -74,11 +77,67 @@ TEST(Calibration, ReadsKalibrCamchainFirstCamera) {
   EXPECT_EQ(p.cx, 367.53);
   EXPECT_EQ(p.cy, 247.71);
   EXPECT_EQ(p.distortion, cv::Vec4d(-0.0373, 0.00524, 0.000184, -0.000412));
+  const CameraParameters q = readCalibration(kData + "/kalibr_camchain.yaml", CalibrationOptions{"cam1"}).parameters();
+  EXPECT_EQ(q.xi, 0.9310);
+  EXPECT_EQ(q.cx, 370.2);
+  EXPECT_EQ(q.distortion, cv::Vec4d(-0.0401, 0.0061, 0.0002, -0.0003));
+}
+
+namespace {
+const auto dataErrorOf = catageo::test::messageOf<DataError>;
+
+const char* kUnified = "model: unified\nimage_width: 800\nimage_height: 600\nxi: 0.9\nfx: 200\nfy: 200\n"
+                       "cx: 399.5\ncy: 299.5\n";
+}  // namespace
+
+TEST(Calibration, AKalibrFileWithSeveralCamerasNeedsOneNamed) {
+  const std::string file = kData + "/kalibr_camchain.yaml";
+  std::string msg = dataErrorOf([&] { readCalibration(file); });
+  EXPECT_NE(msg.find("a Kalibr file with 2 cameras (cam0, cam1): name the one to read"), std::string::npos) << msg;
+  msg = dataErrorOf([&] { readCalibration(file, CalibrationOptions{"cam7"}); });
+  EXPECT_NE(msg.find("no camera 'cam7' in this Kalibr file (it has cam0, cam1)"), std::string::npos) << msg;
+  // One camera needs no name; other formats have no names.
+  const std::string one = "cam0:\n  camera_model: omni\n  intrinsics: [0.9, 200, 200, 399.5, 299.5]\n"
+                          "  resolution: [800, 600]\n";
+  EXPECT_EQ(parseCalibration(one, "one.yaml").parameters().fx, 200.0);
+  msg = dataErrorOf([&] { parseCalibration(kUnified, "own.yaml", CalibrationOptions{"cam0"}); });
+  EXPECT_NE(msg.find("own.yaml: camera 'cam0' was asked for, but a catageo calibration describes one camera"),
+            std::string::npos) << msg;
+}
+
+TEST(Calibration, YamlAnchorsAliasesAndMergeKeysAreFollowed) {
+  // Kalibr's second camera shares the first's fields and overrides two.
+  const std::string chain =
+      "cam0: &c0\n  camera_model: omni\n  distortion_model: radtan\n  distortion_coeffs: &d [0.01, 0, 0, 0]\n"
+      "  intrinsics: [0.9, 200, 200, 399.5, 299.5]\n  resolution: [800, 600]\n"
+      "cam1:\n  <<: *c0\n  intrinsics: [0.8, 210, 210, 400.5, 300.5]\n  distortion_coeffs: *d\n";
+  const CameraParameters p = parseCalibration(chain, "chain.yaml", CalibrationOptions{"cam1"}).parameters();
+  EXPECT_EQ(p.xi, 0.8);
+  EXPECT_EQ(p.fx, 210.0);
+  EXPECT_EQ(p.image_size, cv::Size(800, 600));
+  EXPECT_EQ(p.distortion, cv::Vec4d(0.01, 0, 0, 0));
+  // A list of merged mappings: the first that gives a field wins.
+  const std::string own = "a: &a {fx: 200, fy: 200}\nb: &b {fx: 300, cx: 399.5}\nmodel: unified\n<<: [*a, *b]\n"
+                          "image_width: 800\nimage_height: 600\nxi: 0.9\ncy: 299.5\n";
+  const CameraParameters q = parseCalibration(own, "own.yaml").parameters();
+  EXPECT_EQ(q.fx, 200.0);
+  EXPECT_EQ(q.cx, 399.5);
+  const std::string msg = dataErrorOf([&] { parseCalibration(std::string(kUnified) + "<<: 5\n", "m.yaml"); });
+  EXPECT_NE(msg.find("a merge key ('<<') needs a mapping or a list of mappings (line 9)"), std::string::npos) << msg;
+}
+
+TEST(Calibration, YamlTagsSayWhatAValueIs) {
+  const std::string base = "model: unified\nimage_width: 800\nimage_height: 600\nxi: 0.9\nfy: 200\n"
+                           "cx: 399.5\ncy: 299.5\n";
+  EXPECT_EQ(parseCalibration(base + "fx: !!float 200\n", "t.yaml").parameters().fx, 200.0);
+  const std::string msg = dataErrorOf([&] { parseCalibration(base + "fx: !!str 200\n", "t.yaml"); });
+  EXPECT_NE(msg.find("field 'fx': must be a number, got a string"), std::string::npos) << msg;
 }
 
 TEST(Calibration, WritesItsOwnFormatAndReadsItBackExactly) {
   for (const char* file : {"/omnidir.yaml", "/kalibr_camchain.yaml", "/hyperbolic.yaml"}) {
-    const UnifiedCamera cam = readCalibration(kData + file);
+    const UnifiedCamera cam =
+        readCalibration(kData + file, CalibrationOptions{std::string(file).find("kalibr") != std::string::npos ? "cam0" : ""});
     const auto out = std::filesystem::temp_directory_path() / ("catageo_rt_" + std::to_string(::getpid()) + ".yaml");
     writeCalibration(out.string(), cam);
     CalibrationFormat f{};
@@ -142,4 +201,25 @@ TEST(MalformedCalibration, TheTableListsEveryFileOfTheCorpus) {
     EXPECT_TRUE(std::any_of(all.begin(), all.end(), [&](const BadCalibration& c) { return name == c.file; })) << name;
   }
   EXPECT_EQ(files, catageo::test::badCalibrations().size());
+}
+
+TEST(Calibration, ReadsStopAtOneMebibyte) {
+  // As --calib /dev/zero: refused after 1 MiB, not after reading 4 GB.
+  const std::string fifo = (std::filesystem::temp_directory_path() / ("catageo_calfifo_" + std::to_string(::getpid()))).string();
+  catageo::test::EndlessFifo feed(fifo, "model: unified\n# ");
+  const std::string msg = dataErrorOf([&] { readCalibration(fifo); });
+  EXPECT_NE(msg.find("larger than 1 MiB (a calibration file is never that large)"), std::string::npos) << msg;
+  EXPECT_LE(feed.written(), (size_t{1} << 20) + catageo::test::EndlessFifo::kPipeSlack);
+}
+
+TEST(Calibration, TheDegenerateParametersOfTheCorpusAreRefusedFromTheirText) {
+  // The same refusals from text, for the other formats' field names.
+  const std::string kalibr = "cam0:\n  camera_model: omni\n  intrinsics: [1e300, 200, 200, 399.5, 299.5]\n"
+                             "  resolution: [800, 600]\n";
+  std::string msg = dataErrorOf([&] { parseCalibration(kalibr, "k.yaml"); });
+  EXPECT_NE(msg.find("field 'cam0.intrinsics': xi = 1e+300 lifts only the pixels within 0 px"), std::string::npos) << msg;
+  const std::string omnidir = "image_width: 800\nimage_height: 600\nxi: 0.9\n"
+                              "camera_matrix: {rows: 3, cols: 3, data: [1e308, 0, 399.5, 0, 200, 299.5, 0, 0, 1]}\n";
+  msg = dataErrorOf([&] { parseCalibration(omnidir, "o.yaml"); });
+  EXPECT_NE(msg.find("field 'camera_matrix': a pixel at the principal point spans"), std::string::npos) << msg;
 }

@@ -37,6 +37,16 @@ std::vector<cv::Vec3d> visibleDirections(const UnifiedCamera& cam, int count, un
 
 }  // namespace
 
+TEST(Camera, XiAboveOneIsNoMirror) {
+  // No central mirror gives xi > 1: the model is then a lens's.
+  CameraParameters p = catageo::test::baseParameters(1.44);
+  EXPECT_EQ(UnifiedCamera(p).mirrorType(), MirrorType::None);
+  EXPECT_STREQ(toString(MirrorType::None), "none");
+  p = catageo::test::baseParameters(0.5);
+  EXPECT_EQ(UnifiedCamera(p).mirrorType(), MirrorType::Hyperbolic);
+  EXPECT_THROW(mirrorParameters({MirrorType::None, 0.1, 0.1}), InvalidArgument);
+}
+
 TEST(Camera, ProjectOfLiftIsIdentityOverTheDomain) {
   for (const auto& [name, cam] : allCameras()) {
     const auto grid = domainGrid(cam, 5.0);
@@ -290,5 +300,5 @@ TEST(Floor, FloorPointIsOnTheFloorAndOnTheRay) {
   }
   CameraParameters p = catageo::test::baseParameters(1.0);
   p.floor_height = 0.0;
-  EXPECT_THROW(FloorPlane::of(UnifiedCamera(p)), InvalidArgument);
+  EXPECT_THROW(FloorPlane::of(UnifiedCamera(p)), DataError);
 }

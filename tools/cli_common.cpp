@@ -18,6 +18,15 @@ void addCommonOptions(CLI::App& app, Common& common) {
   app.add_flag("-v,--verbose", common.verbose, "More messages on stderr (repeat for more)");
 }
 
+void addCalibrationOptions(CLI::App& app, CalibrationArgs& args) {
+  app.add_option("--calib", args.path, "Calibration file (catageo, OpenCV omnidir or Kalibr)")->required();
+  app.add_option("--camera", args.camera, "The camera of a Kalibr camchain with several (cam0, cam1, ...)");
+}
+
+UnifiedCamera loadCamera(const CalibrationArgs& args, CalibrationFormat* format) {
+  return readCalibration(args.path, CalibrationOptions{args.camera}, format);
+}
+
 std::vector<double> parseTuple(const std::string& text, size_t n, const std::string& what) {
   std::vector<double> out;
   std::stringstream ss(text);

@@ -4,6 +4,8 @@
 // parsing helpers.
 #pragma once
 
+#include <catageo/calibration.hpp>
+
 #include <CLI/CLI.hpp>
 #include <nlohmann/json.hpp>
 
@@ -35,6 +37,16 @@ struct Common {
 };
 
 void addCommonOptions(CLI::App& app, Common& common);
+
+/// --calib FILE and --camera NAME (a Kalibr camchain's camera).
+struct CalibrationArgs {
+  std::string path, camera;
+};
+
+void addCalibrationOptions(CLI::App& app, CalibrationArgs& args);
+
+/// Reads the calibration.
+UnifiedCamera loadCamera(const CalibrationArgs& args, CalibrationFormat* format = nullptr);
 
 /// A subcommand: registers its options, returns the action to run.
 using Action = std::function<int()>;

@@ -18,7 +18,7 @@ namespace {
 
 struct CameraOptions {
   Common common;
-  std::string calib;
+  CalibrationArgs calib;
   std::vector<std::string> lift;
   std::vector<std::string> project;
   std::string stdin_mode;
@@ -59,7 +59,10 @@ std::string fmt(double v) {
 void printSummary(const nlohmann::json& j) {
   std::ostringstream os;
   os << "format        " << j["format"].get<std::string>() << "\n"
-     << "mirror        " << j["mirror"].get<std::string>() << "\n"
+     << "mirror        " << j["mirror"].get<std::string>()
+     << (j["mirror"] == "none" ? ": xi = " + fmt(j["xi"]) + " > 1 fits no central mirror (the unified model of a lens, a fisheye)"
+                               : std::string())
+     << "\n"
      << "image         " << j["image_width"] << " x " << j["image_height"] << " px\n"
      << "xi            " << fmt(j["xi"]) << "\n"
      << "fx, fy        " << fmt(j["fx"]) << ", " << fmt(j["fy"]) << " px\n"
@@ -100,7 +103,7 @@ Result projectOne(const UnifiedCamera& cam, const std::vector<double>& X) {
 
 int run(const CameraOptions& o) {
   CalibrationFormat format{};
-  const UnifiedCamera cam = readCalibration(o.calib, &format);
+  const UnifiedCamera cam = loadCamera(o.calib, &format);
 
   if (!o.write_calib.empty()) {
     writeCalibration(o.write_calib, cam, o.overwrite);
@@ -181,9 +184,8 @@ void addCameraCommand(CLI::App& app, int& exit_code) {
       "and lifts points. Points come from --lift/--project or as CSV lines on stdin "
       "(--stdin); results are CSV on stdout (u,v,sx,sy,sz,valid for lift; X,Y,Z,u,v,valid "
       "for project), or JSON with --json. Reads catageo, OpenCV omnidir and Kalibr "
-      "calibrations.");
-  sub->add_option("--calib", o->calib, "Calibration file (any supported format)")
-      ->required();
+      "calibrations (--camera names the camera of a camchain with several).");
+  addCalibrationOptions(*sub, o->calib);
   sub->add_option("--lift", o->lift, "Lift pixel U,V to the unit sphere (repeatable)")
       ->check(tupleValidator(2));
   sub->add_option("--project", o->project, "Project point X,Y,Z of the sphere frame (repeatable)")

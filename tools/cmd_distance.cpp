@@ -22,7 +22,7 @@ namespace {
 
 struct DistanceOptions {
   Common common;
-  std::string calib;
+  CalibrationArgs calib;
   std::string metric = "sphere";
   std::vector<std::string> sources;
   std::string mask;
@@ -39,16 +39,14 @@ const char* unitOf(const std::string& metric) {
 }
 
 int run(const DistanceOptions& o) {
-  const UnifiedCamera cam = readCalibration(o.calib);
+  const UnifiedCamera cam = loadCamera(o.calib);
   const cv::Size size = cam.imageSize();
 
   MetricField metric = MetricField::euclidean();
   if (o.metric == "sphere") {
     metric = MetricField::sphere(cam);
   } else if (o.metric == "floor") {
-    if (!(cam.parameters().floor_height > 0.0))
-      throw DataError(o.calib, "floor_height", "missing: the floor metric needs the viewpoint's height");
-    metric = MetricField::floor(cam, FloorPlane::of(cam, o.floor_radius));
+    metric = MetricField::floor(cam, FloorPlane::of(cam, o.floor_radius));  // DataError without floor_height
   }
 
   // The domain: the mirror annulus, or the free space of a mask inside it.
@@ -123,7 +121,7 @@ void addDistanceCommand(CLI::App& app, int& exit_code) {
       "--metric sphere, metres for floor, pixels for euclidean, NaN where nothing was computed. "
       "With --mask (8-bit, 255 = free) the sources are the mask's boundary: the distance "
       "transform inside the free space.");
-  sub->add_option("--calib", o->calib, "Calibration file")->required();
+  addCalibrationOptions(*sub, o->calib);
   sub->add_option("--metric", o->metric, "sphere (rad), floor (m) or euclidean (px)")
       ->check(CLI::IsMember({"sphere", "floor", "euclidean"}))
       ->capture_default_str();

@@ -17,13 +17,14 @@ namespace {
 
 struct FreeSpaceCommand {
   Common common;
-  std::string image, calib, output, distance;
+  CalibrationArgs calib;
+  std::string image, output, distance;
   double threshold = 0.0, hybrid = 0.0;
   bool overwrite = false;
 };
 
 int run(const FreeSpaceCommand& o) {
-  const UnifiedCamera cam = readCalibration(o.calib);
+  const UnifiedCamera cam = loadCamera(o.calib);
   const cv::Mat image = readCameraImage(o.image, cam);
   FreeSpaceOptions fo;
   fo.threshold = o.threshold;
@@ -52,7 +53,7 @@ void addFreeSpaceCommand(CLI::App& app, int& exit_code) {
               "thresholds the colour distance at the first valley of its histogram (or at "
               "--threshold). Writes an 8-bit mask, 255 = free, the size of the image.");
   sub->add_option("image", o->image, "Colour image (- for stdin)")->required();
-  sub->add_option("--calib", o->calib, "Calibration file")->required();
+  addCalibrationOptions(*sub, o->calib);
   sub->add_option("-o,--output", o->output, "Output mask PNG (- for stdout)")->required();
   sub->add_option("--distance", o->distance, "Also write the colour distance Dc as a float TIFF");
   sub->add_option("--threshold", o->threshold, "Dc threshold (0 = automatic)")->check(CLI::NonNegativeNumber);

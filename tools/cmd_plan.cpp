@@ -18,7 +18,8 @@ namespace {
 
 struct PlanCommand {
   Common common;
-  std::string image, mask, calib, output;
+  CalibrationArgs calib;
+  std::string image, mask, output;
   std::string start, goal;
   std::string metric = "riemannian";
   double saturation = 0.0, min_speed = 0.05, max_edge = 4.0;
@@ -26,7 +27,7 @@ struct PlanCommand {
 };
 
 int run(const PlanCommand& o) {
-  const UnifiedCamera cam = readCalibration(o.calib);
+  const UnifiedCamera cam = loadCamera(o.calib);
   cv::Mat free;
   if (!o.mask.empty()) {
     free = readCameraMask(o.mask, cam);
@@ -70,7 +71,7 @@ void addPlanCommand(CLI::App& app, int& exit_code) {
   auto* img = sub->add_option("image", o->image, "Colour image");
   auto* mask = sub->add_option("--mask", o->mask, "Free-space mask (8-bit, 255 = free) instead of an image");
   img->excludes(mask);
-  sub->add_option("--calib", o->calib, "Calibration file")->required();
+  addCalibrationOptions(*sub, o->calib);
   sub->add_option("--start", o->start, "Start pixel X,Y")->required()->check(tupleValidator(2));
   sub->add_option("--goal", o->goal, "Goal pixel X,Y")->required()->check(tupleValidator(2));
   sub->add_option("--metric", o->metric, "riemannian, sphere, floor or euclidean")

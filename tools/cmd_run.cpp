@@ -31,7 +31,8 @@ namespace {
 struct RunCommand {
   Common common;
   std::vector<std::string> inputs;
-  std::string calib, start, goal, outdir;
+  CalibrationArgs calib;
+  std::string start, goal, outdir;
   std::string metric = "riemannian";
   std::string birdseye_size = "800x800";
   double scale = 100.0;
@@ -123,7 +124,7 @@ nlohmann::json runOne(const RunCommand& o, const UnifiedCamera& cam, const cv::M
 }
 
 int run(const RunCommand& o) {
-  const UnifiedCamera cam = readCalibration(o.calib);
+  const UnifiedCamera cam = loadCamera(o.calib);
   const std::vector<Frame> frames = listFrames(o, cam);
   const bool many = frames.size() > 1;
   nlohmann::json all = nlohmann::json::array();
@@ -165,7 +166,7 @@ void addRunCommand(CLI::App& app, int& exit_code) {
               "paths as JSON, and report.json with per-stage timings and the clearance "
               "comparison. Several inputs get a subfolder each and a report.json listing them.");
   sub->add_option("inputs", o->inputs, "Images, a folder or a video")->required();
-  sub->add_option("--calib", o->calib, "Calibration file")->required();
+  addCalibrationOptions(*sub, o->calib);
   sub->add_option("--start", o->start, "Start pixel X,Y")->required()->check(tupleValidator(2));
   sub->add_option("--goal", o->goal, "Goal pixel X,Y")->required()->check(tupleValidator(2));
   sub->add_option("--outdir", o->outdir, "Output folder")->required();

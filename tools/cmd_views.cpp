@@ -18,22 +18,21 @@ namespace {
 
 struct ViewCommand {
   Common common;
-  std::string input, calib, output, size = "800x800";
+  CalibrationArgs calib;
+  std::string input, output, size = "800x800";
   double scale = 100.0;
   bool overwrite = false;
 };
 
 
 int run(const ViewCommand& o, bool birdseye) {
-  const UnifiedCamera cam = readCalibration(o.calib);
+  const UnifiedCamera cam = loadCamera(o.calib);
   const cv::Mat input = readImageQuietly(o.input, cv::IMREAD_UNCHANGED);  // images, masks and float maps
   checkImageSize(input, o.input, cam);
   const cv::Size size = parseSize(o.size, "--size");
   cv::Mat mx, my;
   if (birdseye) {
-    if (!(cam.parameters().floor_height > 0.0))
-      throw DataError(o.calib, "floor_height", "missing: the bird's-eye view needs the viewpoint's height");
-    birdseyeMaps(cam, FloorPlane::of(cam, 1e6), size, o.scale, mx, my);
+    birdseyeMaps(cam, FloorPlane::of(cam, 1e6), size, o.scale, mx, my);  // DataError without floor_height
   } else {
     panoramaMaps(cam, size, mx, my);
   }
@@ -55,7 +54,7 @@ void add(CLI::App& app, int& exit_code, bool birdseye) {
                        : "Columns are the azimuth from 0 to 2 pi, rows go linearly in elevation from the "
                          "mirror rim (top) to the blind spot (bottom).");
   sub->add_option("input", o->input, "Image, mask or float map of the camera")->required();
-  sub->add_option("--calib", o->calib, "Calibration file")->required();
+  addCalibrationOptions(*sub, o->calib);
   if (birdseye) sub->add_option("--scale", o->scale, "Pixels per metre")->check(CLI::PositiveNumber)->capture_default_str();
   sub->add_option("--size", o->size, "Output size WxH")->capture_default_str();
   sub->add_option("-o,--output", o->output, "Output image (- for stdout, PNG)")->required();

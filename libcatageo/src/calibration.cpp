@@ -4,6 +4,7 @@
 #include <catageo/io.hpp>
 
 #include "limits.hpp"
+#include "text.hpp"
 
 #include <pugixml.hpp>
 #include <yaml-cpp/depthguard.h>
@@ -22,12 +23,12 @@
 namespace catageo {
 namespace {
 
-std::string num(double v) {
-  std::ostringstream os;
-  os.precision(10);
-  os << v;
-  return os.str();
-}
+using detail::num;
+
+// Calibrations are small: what a document may hold.
+constexpr size_t kMaxCalibrationBytes = size_t{1} << 20;
+constexpr size_t kMaxDepth = 64;       // nested mappings and lists
+constexpr size_t kMaxValues = 100000;  // values, aliases expanded
 
 // A parsed calibration document: the same small tree whether it came from
 // YAML (yaml-cpp: OpenCV's YAML reader cannot read Kalibr's block lists)
@@ -96,28 +97,91 @@ Value scalarValue(const std::string& s, bool quoted) {
   return v;
 }
 
-Value fromYaml(const YAML::Node& n) {
-  Value v;
-  v.line = n.Mark().line + 1;
-  switch (n.Type()) {
-    case YAML::NodeType::Scalar: {
-      const int line = v.line;
-      v = scalarValue(n.Scalar(), n.Tag() == "!");
-      v.line = line;
-      break;
-    }
-    case YAML::NodeType::Sequence:
-      v.kind = Value::Kind::Seq;
-      for (const auto& item : n) v.items.push_back(fromYaml(item));
-      break;
-    case YAML::NodeType::Map:
-      v.kind = Value::Kind::Map;
-      for (const auto& kv : n) v.fields.emplace_back(kv.first.as<std::string>(), fromYaml(kv.second));
-      break;
-    default: break;
-  }
-  return v;
+[[noreturn]] void throwTwice(const std::string& source, const std::string& field, int first, int second) {
+  throw DataError(source, field, "given twice (lines " + std::to_string(first) + " and " + std::to_string(second) + ")");
 }
+
+// yaml-cpp's tree into Values. Aliases share nodes, so the tree may be a
+// graph: a node that contains itself is refused, and so is one that
+// expands to more than kMaxValues values (an alias bomb), before either
+// takes the stack or the memory.
+class YamlReader {
+ public:
+  explicit YamlReader(const std::string& source) : source_(source) {}
+
+  Value read(const YAML::Node& n, const std::string& field = "") {
+    const int line = n.Mark().line + 1;
+    for (const YAML::Node& a : ancestors_)
+      if (a.is(n))
+        throw DataError(source_, "", "an alias refers to a node that contains it (line " + std::to_string(line) + ")");
+    if (++values_ > kMaxValues)
+      throw DataError(source_, "", "expands to more than " + std::to_string(kMaxValues) +
+                                       " values (aliases included): not a calibration");
+    if (ancestors_.size() >= kMaxDepth)
+      throw DataError(source_, "", "nested more than " + std::to_string(kMaxDepth) + " levels deep (line " +
+                                       std::to_string(line) + ")");
+    Value v;
+    switch (n.Type()) {
+      case YAML::NodeType::Scalar:
+        // Quoted scalars and !!str are strings; plain ones may be numbers.
+        v = scalarValue(n.Scalar(), n.Tag() == "!" || n.Tag() == "tag:yaml.org,2002:str");
+        break;
+      case YAML::NodeType::Sequence:
+        ancestors_.push_back(n);
+        v.kind = Value::Kind::Seq;
+        for (const auto& item : n) v.items.push_back(read(item, field));
+        ancestors_.pop_back();
+        break;
+      case YAML::NodeType::Map:
+        ancestors_.push_back(n);
+        v.kind = Value::Kind::Map;
+        readMap(n, field, v);
+        ancestors_.pop_back();
+        break;
+      default: break;
+    }
+    v.line = line;
+    return v;
+  }
+
+ private:
+  // Keys given twice are an error. Merge keys ("<<: *base", YAML 1.1) add
+  // the fields of the mapping (or mappings, the first first) that the
+  // mapping does not give itself.
+  void readMap(const YAML::Node& n, const std::string& field, Value& v) {
+    std::vector<Value> merged;
+    for (const auto& kv : n) {
+      const int line = kv.first.Mark().line + 1;
+      if (!kv.first.IsScalar())
+        throw DataError(source_, field, "a key that is not a name (line " + std::to_string(line) + ")");
+      const std::string key = kv.first.Scalar();
+      if (key == "<<" && kv.first.Tag() != "!") {
+        const Value m = read(kv.second, field);
+        if (m.kind == Value::Kind::Map) {
+          merged.push_back(m);
+        } else if (m.kind == Value::Kind::Seq &&
+                   std::all_of(m.items.begin(), m.items.end(), [](const Value& i) { return i.kind == Value::Kind::Map; })) {
+          merged.insert(merged.end(), m.items.begin(), m.items.end());
+        } else {
+          throw DataError(source_, field, "a merge key ('<<') needs a mapping or a list of mappings (line " +
+                                              std::to_string(line) + ")");
+        }
+        continue;
+      }
+      const std::string path = field.empty() ? key : field + "." + key;
+      if (const Value* before = v.find(key)) throwTwice(source_, path, before->line, line);
+      v.fields.emplace_back(key, read(kv.second, path));
+      v.fields.back().second.line = line;
+    }
+    for (const Value& m : merged)
+      for (const auto& [key, value] : m.fields)
+        if (!v.find(key)) v.fields.emplace_back(key, value);
+  }
+
+  const std::string& source_;
+  std::vector<YAML::Node> ancestors_;
+  size_t values_ = 0;
+};
 
 // 1-based line of a byte offset in text.
 int lineAt(const std::string& text, ptrdiff_t offset) {
@@ -141,10 +205,13 @@ Value fromXml(const pugi::xml_node& n, const std::string& text, const std::strin
                                   [](const pugi::xml_node& c) { return std::string(c.name()) == "_"; });
     v.kind = list ? Value::Kind::Seq : Value::Kind::Map;
     for (const pugi::xml_node& c : children) {
-      if (list)
+      if (list) {
         v.items.push_back(fromXml(c, text, source, depth + 1));
-      else
+      } else {
+        if (const Value* before = v.find(c.name()))
+          throwTwice(source, c.name(), before->line, lineAt(text, c.offset_debug()));
         v.fields.emplace_back(c.name(), fromXml(c, text, source, depth + 1));
+      }
     }
     return v;
   }
@@ -206,10 +273,10 @@ Value parseDocument(const std::string& text, const std::string& source) {
     yaml = eol == std::string::npos ? "" : text.substr(eol + 1);
   }
   try {
-    return fromYaml(YAML::Load(yaml));
+    return YamlReader(source).read(YAML::Load(yaml));
   } catch (const YAML::DeepRecursion& e) {
-    throw DataError(source, "", "not a valid YAML file: line " + std::to_string(e.mark.line + 1) +
-                                    ": nested more than " + std::to_string(e.depth() - 1) + " levels deep");
+    throw DataError(source, "", "nested more than " + std::to_string(kMaxDepth) + " levels deep (line " +
+                                    std::to_string(e.mark.line + 1) + ")");
   } catch (const YAML::Exception& e) {
     throw DataError(source, "", "not a valid YAML file: line " + std::to_string(e.mark.line + 1) +
                                     ": " + printable(e.msg));
@@ -402,6 +469,127 @@ CameraParameters readKalibr(const FieldReader& r) {
   return p;
 }
 
+// The cameras of a Kalibr camchain (cam0, cam1, ...: mappings with a
+// camera_model), and the one to read: the one named, or the only one.
+std::pair<std::string, const Value*> kalibrCamera(const Value& root, const std::string& source, const std::string& wanted) {
+  std::vector<std::pair<std::string, const Value*>> cams;
+  for (const auto& [key, v] : root.fields)
+    if (v.kind == Value::Kind::Map && v.find("camera_model")) cams.emplace_back(key, &v);
+  if (cams.empty())
+    throw DataError(source, "", "unknown calibration format: expected catageo's own "
+                                "('model: unified'), OpenCV omnidir ('camera_matrix', 'xi') "
+                                "or Kalibr ('cam0: camera_model: omni')");
+  std::string list;
+  for (const auto& c : cams) list += (list.empty() ? "" : ", ") + printable(c.first);
+  if (wanted.empty()) {
+    if (cams.size() == 1) return cams[0];
+    throw DataError(source, "", "a Kalibr file with " + std::to_string(cams.size()) + " cameras (" + list +
+                                    "): name the one to read (--camera on the command line)");
+  }
+  for (const auto& c : cams)
+    if (c.first == wanted) return c;
+  throw DataError(source, "", "no camera '" + printable(wanted) + "' in this Kalibr file (it has " + list + ")");
+}
+
+// Where each parameter is in a format's file, for messages.
+struct FieldNames {
+  std::string xi, fx, fy, cx, cy, skew, width, height, blind, rim, distortion;
+};
+
+FieldNames catageoNames() {
+  return {"xi", "fx", "fy", "cx", "cy", "skew", "image_width", "image_height", "blind_radius", "rim_radius",
+          "distortion"};
+}
+
+FieldNames omnidirNames() {
+  return {"xi", "camera_matrix", "camera_matrix", "camera_matrix", "camera_matrix", "camera_matrix",
+          "image_width", "image_height", "", "", "distortion_coefficients"};
+}
+
+FieldNames kalibrNames(const std::string& cam) {
+  const std::string in = cam + "intrinsics", res = cam + "resolution";
+  return {in, in, in, in, in, "", res, res, "", "", cam + "distortion_coeffs"};
+}
+
+// Parameters that every reader accepts one by one but that together make
+// no usable camera: refused here, naming the field to fix, rather than
+// later as "every source lies where the metric is undefined" or "the grid
+// mesh has no triangle". In order: the image, the principal point, xi, the
+// pixel's angle at the principal point, then the domain and the sphere
+// metric sampled over the annulus.
+void checkUsable(const UnifiedCamera& cam, const std::string& source, const FieldNames& f) {
+  const CameraParameters& p = cam.parameters();
+  auto fail = [&](const std::string& field, const std::string& problem) { throw DataError(source, field, problem); };
+  const int w = p.image_size.width, h = p.image_size.height;
+  const std::string size = std::to_string(w) + "x" + std::to_string(h);
+  if (w < 2 || h < 2) fail(w < 2 ? f.width : f.height, "must be at least 2 pixels (the image is " + size + ")");
+  const bool cx_in = p.cx >= 0.0 && p.cx <= w - 1.0, cy_in = p.cy >= 0.0 && p.cy <= h - 1.0;
+  if (!cx_in || !cy_in)
+    fail(cx_in ? f.cy : f.cx, "the principal point (" + num(p.cx) + ", " + num(p.cy) + ") is outside the " + size +
+                                  " image: the mirror is seen about it");
+  if (p.xi > 1.0) {
+    // The model lifts normalised points within 1 / sqrt(xi^2 - 1) of the axis.
+    const double reach = std::min(p.fx, p.fy) / std::sqrt(p.xi * p.xi - 1.0);
+    if (!(reach > p.blind_radius + 1.0))
+      fail(f.xi, "xi = " + num(p.xi) + " lifts only the pixels within " + num(reach) +
+                     " px of the principal point" + (p.blind_radius > 0.0 ? ", inside the blind spot" : ""));
+  }
+  // A pixel at the principal point: the columns of ds/du, in radians.
+  cv::Vec3d s;
+  cv::Matx32d J;
+  cam.lift(cv::Vec2d(p.cx, p.cy), s, &J);
+  const double ax = std::hypot(J(0, 0), J(1, 0), J(2, 0)), ay = std::hypot(J(0, 1), J(1, 1), J(2, 1));
+  auto sane = [](double a) { return a >= 1e-9 && a <= 1.0; };
+  const std::string range = " rad (a camera's pixels span 1e-9 to 1 rad)";
+  if (!sane(ax))
+    fail(f.fx, "a pixel at the principal point spans " + num(ax) + range + " along x with fx = " + num(p.fx));
+  if (!sane(ay)) {
+    const bool skewed = std::abs(p.skew) > p.fy;
+    fail(skewed ? f.skew : f.fy, "a pixel at the principal point spans " + num(ay) + range + " along y with " +
+                                     (skewed ? "skew = " + num(p.skew) : "fy = " + num(p.fy)));
+  }
+  // The domain and the sphere metric, sampled on circles between the blind
+  // spot and the rim: a 2x2 block of pixels in the domain (one triangle of
+  // the pixel grid) somewhere, a finite positive-definite metric at most
+  // samples.
+  const double blind = p.blind_radius, rim = cam.effectiveRimRadius();
+  int blocks = 0, samples = 0, good = 0;
+  for (int k = 0; k < 16; ++k) {
+    const double r = blind + (rim - blind) * (k + 0.5) / 16.0;
+    for (int a = 0; a < 64; ++a) {
+      const double t = 2.0 * CV_PI * a / 64.0;
+      const double x = p.cx + r * std::cos(t), y = p.cy + r * std::sin(t);
+      if (!(x >= 0.0 && y >= 0.0 && x <= w - 2.0 && y <= h - 2.0)) continue;
+      const double x0 = std::floor(x), y0 = std::floor(y);
+      const bool block = cam.inMirror({x0, y0}) && cam.inMirror({x0 + 1, y0}) && cam.inMirror({x0, y0 + 1}) &&
+                         cam.inMirror({x0 + 1, y0 + 1});
+      if (!block) continue;
+      ++blocks;
+      ++samples;
+      if (!cam.lift(cv::Vec2d(x, y), s, &J)) continue;
+      const cv::Matx22d G = J.t() * J;
+      const double det = G(0, 0) * G(1, 1) - G(0, 1) * G(1, 0);
+      if (std::isfinite(G(0, 0)) && std::isfinite(G(1, 1)) && std::isfinite(G(0, 1)) && det > 0.0) ++good;
+    }
+  }
+  const std::string distortion = "k1 k2 p1 p2 = " + num(p.distortion[0]) + " " + num(p.distortion[1]) + " " +
+                                 num(p.distortion[2]) + " " + num(p.distortion[3]);
+  if (blocks == 0) {
+    if (rim <= blind + 1.0)
+      fail(p.rim_radius > 0.0 ? f.rim : f.blind,
+           "the image domain is empty: the blind spot (" + num(blind) + " px) leaves nothing inside the rim (" +
+               num(rim) + " px" + (p.rim_radius > 0.0 ? "" : ", the largest circle about the principal point in the image") +
+               ")");
+    fail(cam.hasDistortion() ? f.distortion : "",
+         "the image domain is empty: no pixel between the blind spot and the rim lifts to the sphere" +
+             (cam.hasDistortion() ? " (the distortion " + distortion + " cannot be inverted there)" : std::string()));
+  }
+  if (2 * good < samples)
+    fail(cam.hasDistortion() ? f.distortion : "",
+         "the sphere metric is not finite and positive over most of the image domain" +
+             (cam.hasDistortion() ? " (distortion " + distortion + ")" : std::string()));
+}
+
 }  // namespace
 
 const char* toString(CalibrationFormat format) {
@@ -413,7 +601,11 @@ const char* toString(CalibrationFormat format) {
   return "unknown";
 }
 
-UnifiedCamera parseCalibration(const std::string& text, const std::string& source,
+UnifiedCamera parseCalibration(const std::string& text, const std::string& source, CalibrationFormat* format) {
+  return parseCalibration(text, source, CalibrationOptions{}, format);
+}
+
+UnifiedCamera parseCalibration(const std::string& text, const std::string& source, const CalibrationOptions& options,
                                CalibrationFormat* format) {
   const Value root = parseDocument(text, source);
   if (root.kind != Value::Kind::Map)
@@ -421,29 +613,24 @@ UnifiedCamera parseCalibration(const std::string& text, const std::string& sourc
 
   CameraParameters p;
   CalibrationFormat found;
+  FieldNames names;
   if (root.find("model")) {
     found = CalibrationFormat::Catageo;
     p = readCatageo(FieldReader(source, root));
+    names = catageoNames();
   } else if (root.find("camera_matrix") || root.find("xi")) {
     found = CalibrationFormat::OpenCVOmnidir;
     p = readOpenCVOmnidir(FieldReader(source, root));
+    names = omnidirNames();
   } else {
-    // Kalibr: the first camera (cam0, cam1, ...) that has a camera_model.
-    const Value* cam = nullptr;
-    std::string name;
-    for (const auto& [key, v] : root.fields)
-      if (v.kind == Value::Kind::Map && v.find("camera_model")) {
-        cam = &v;
-        name = key;
-        break;
-      }
-    if (!cam)
-      throw DataError(source, "", "unknown calibration format: expected catageo's own "
-                                  "('model: unified'), OpenCV omnidir ('camera_matrix', 'xi') "
-                                  "or Kalibr ('cam0: camera_model: omni')");
     found = CalibrationFormat::Kalibr;
+    const auto [name, cam] = kalibrCamera(root, source, options.camera);
     p = readKalibr(FieldReader(source, *cam, name + "."));
+    names = kalibrNames(name + ".");
   }
+  if (found != CalibrationFormat::Kalibr && !options.camera.empty())
+    throw DataError(source, "", "camera '" + printable(options.camera) + "' was asked for, but a " + toString(found) +
+                                    " calibration describes one camera, unnamed");
   if (format) *format = found;
   // The image the calibration describes must be one readImage would read.
   const long long pixels = static_cast<long long>(p.image_size.width) * p.image_size.height;
@@ -451,14 +638,21 @@ UnifiedCamera parseCalibration(const std::string& text, const std::string& sourc
     detail::throwOverPixelLimit(source, "the image size " + std::to_string(p.image_size.width) + "x" +
                                             std::to_string(p.image_size.height) + " is");
   try {
-    return UnifiedCamera(p);
+    const UnifiedCamera camera(p);
+    checkUsable(camera, source, names);
+    return camera;
   } catch (const InvalidArgument& e) {
     throw DataError(source, "", e.what());
   }
 }
 
 UnifiedCamera readCalibration(const std::string& path, CalibrationFormat* format) {
-  return parseCalibration(readFile(path), path, format);
+  return readCalibration(path, CalibrationOptions{}, format);
+}
+
+UnifiedCamera readCalibration(const std::string& path, const CalibrationOptions& options, CalibrationFormat* format) {
+  return parseCalibration(detail::readBounded(path, kMaxCalibrationBytes, "a calibration file is never that large"),
+                          path, options, format);
 }
 
 std::string formatCalibration(const UnifiedCamera& camera) {

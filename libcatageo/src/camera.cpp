@@ -4,23 +4,18 @@
 #include <catageo/io.hpp>
 
 #include "limits.hpp"
+#include "text.hpp"
 
 #include <algorithm>
 #include <cmath>
 #include <limits>
-#include <sstream>
 
 namespace catageo {
 namespace {
 
 constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
 
-std::string num(double v) {
-  std::ostringstream os;
-  os.precision(10);
-  os << v;
-  return os.str();
-}
+using detail::num;
 
 void require(bool ok, const std::string& what) {
   if (!ok) throw InvalidArgument("camera parameters: " + what);
@@ -56,6 +51,7 @@ const char* toString(MirrorType type) {
     case MirrorType::Parabolic: return "parabolic";
     case MirrorType::Hyperbolic: return "hyperbolic";
     case MirrorType::Elliptic: return "elliptic";
+    case MirrorType::None: return "none";
   }
   return "unknown";
 }
@@ -63,6 +59,7 @@ const char* toString(MirrorType type) {
 MirrorParameters mirrorParameters(const MirrorGeometry& mirror) {
   const double d = mirror.focal_distance;
   const double p = mirror.latus_rectum / 4.0;
+  if (mirror.type == MirrorType::None) throw InvalidArgument("mirror: MirrorType::None is no mirror");
   if (mirror.type == MirrorType::Planar) return {0.0, 1.0};
   if (!(finite(p) && p > 0.0))
     throw InvalidArgument("mirror: latus rectum must be a positive number of metres (got " +
@@ -146,7 +143,7 @@ bool UnifiedCamera::hasDistortion() const noexcept {
 MirrorType UnifiedCamera::mirrorType() const noexcept {
   if (p_.xi == 0.0) return MirrorType::Planar;
   if (std::abs(p_.xi - 1.0) < 1e-12) return MirrorType::Parabolic;
-  return MirrorType::Hyperbolic;
+  return p_.xi < 1.0 ? MirrorType::Hyperbolic : MirrorType::None;
 }
 
 void UnifiedCamera::distort(const cv::Vec2d& m, cv::Vec2d& md, cv::Matx22d* J) const {
@@ -172,8 +169,9 @@ bool UnifiedCamera::undistort(const cv::Vec2d& md, cv::Vec2d& m) const {
     return true;
   }
   // Newton on distort(m) = md from m = md; quadratic convergence, so a few
-  // steps reach round-off. A non-positive Jacobian means the distortion
-  // folds over there: no unique inverse.
+  // steps reach round-off. The inverse must stay on the branch of the
+  // identity, where the Jacobian's determinant and trace are positive:
+  // beyond a fold (k1 < 0) distort(m) meets md again, turned inside out.
   cv::Vec2d x = md;
   const double tol = 1e-15 * (1.0 + cv::norm(md));
   for (int it = 0; it < 60; ++it) {
@@ -182,7 +180,7 @@ bool UnifiedCamera::undistort(const cv::Vec2d& md, cv::Vec2d& m) const {
     distort(x, f, &J);
     const cv::Vec2d r = f - md;
     const double det = J(0, 0) * J(1, 1) - J(0, 1) * J(1, 0);
-    if (!(det > 1e-12)) return false;
+    if (!(det > 1e-12) || !(J(0, 0) + J(1, 1) > 0.0)) return false;
     const cv::Vec2d step((J(1, 1) * r[0] - J(0, 1) * r[1]) / det,
                          (-J(1, 0) * r[0] + J(0, 0) * r[1]) / det);
     x -= step;
@@ -345,8 +343,9 @@ cv::Mat UnifiedCamera::domainMask() const {
 FloorPlane FloorPlane::of(const UnifiedCamera& camera, double max_radius) {
   const double h = camera.parameters().floor_height;
   if (!(h > 0.0))
-    throw InvalidArgument("the calibration has no floor_height: the floor metric and "
-                          "floor distances need the viewpoint's height above the floor");
+    throw DataError("calibration", "floor_height",
+                    "missing: the floor metric, floor distances and bird's-eye views need the viewpoint's "
+                    "height above the floor");
   FloorPlane f;
   f.height = h;
   f.max_radius = max_radius;

@@ -24,7 +24,7 @@ out=$(printf 'X,Y,Z\n1,0,0\n0,0,-1\n' | "$bin" camera --calib "$data/hyperbolic.
 [ "$(sed -n 3p <<<"$out")" = "0,0,-1,nan,nan,0" ] || fail "stdin project: $out"
 
 # JSON is valid and carries the lifted point.
-"$bin" camera --calib "$data/kalibr_camchain.yaml" --lift 367.53,247.71 --json >"$tmp/j.json"
+"$bin" camera --calib "$data/kalibr_camchain.yaml" --camera cam0 --lift 367.53,247.71 --json >"$tmp/j.json"
 python3 -c "
 import json,sys
 j=json.load(open('$tmp/j.json'))

@@ -1,9 +1,10 @@
 // SPDX-License-Identifier: GPL-3.0-or-later
 //
 // libFuzzer target: calibration parsing (catageo YAML, OpenCV omnidir YAML
-// and XML, Kalibr). Any input either gives a camera or a catageo::Error;
-// an accepted camera survives being written and read again unchanged, and
-// projects and lifts without undefined behaviour.
+// and XML, Kalibr), as it is and asking for camera cam1. Any input either
+// gives a camera or a catageo::Error; an accepted camera survives being
+// written and read again unchanged, and projects and lifts without
+// undefined behaviour.
 #include <catageo/calibration.hpp>
 #include <catageo/error.hpp>
 
@@ -20,12 +21,9 @@ bool same(const catageo::CameraParameters& a, const catageo::CameraParameters& b
          a.rim_radius == b.rim_radius && a.floor_height == b.floor_height;
 }
 
-}  // namespace
-
-extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {
-  const std::string text(reinterpret_cast<const char*>(data), size);
+void check(const std::string& text, const catageo::CalibrationOptions& options) {
   try {
-    const catageo::UnifiedCamera cam = catageo::parseCalibration(text, "fuzz.yaml");
+    const catageo::UnifiedCamera cam = catageo::parseCalibration(text, "fuzz.yaml", options);
     // Written in catageo's format and read back: the same camera.
     const catageo::UnifiedCamera again = catageo::parseCalibration(catageo::formatCalibration(cam), "again.yaml");
     if (!same(cam.parameters(), again.parameters())) std::abort();
@@ -47,5 +45,13 @@ extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {
   } catch (const catageo::Error&) {
     // Refused with a message: what bad input must get.
   }
+}
+
+}  // namespace
+
+extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {
+  const std::string text(reinterpret_cast<const char*>(data), size);
+  check(text, {});
+  check(text, {"cam1"});  // a Kalibr camchain's second camera
   return 0;
 }

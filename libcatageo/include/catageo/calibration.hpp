@@ -15,7 +15,11 @@
 //    distortion_coefficients, xi, image_width, image_height);
 //  * Kalibr camchain YAML (cam0: camera_model: omni, distortion_model:
 //    radtan, intrinsics: [xi, fu, fv, pu, pv], distortion_coeffs,
-//    resolution).
+//    resolution); a file with several cameras needs the camera named.
+//
+// YAML anchors, aliases and merge keys are followed (an alias that
+// contains itself, or a document that expands beyond 100000 values, is
+// refused); a key given twice is an error, in YAML and XML.
 //
 // Files are always written in catageo's own format.
 #pragma once
@@ -31,14 +35,28 @@ enum class CalibrationFormat { Catageo, OpenCVOmnidir, Kalibr };
 
 CATAGEO_EXPORT const char* toString(CalibrationFormat format);
 
+/// Which camera of a calibration file to read.
+struct CalibrationOptions {
+  /// The camera of a Kalibr camchain ("cam0", "cam1", ...): needed when the
+  /// file has several, refused for the other formats (one camera each).
+  std::string camera;
+};
+
 /// Reads a calibration file in any supported format. Throws IoError when
 /// the file cannot be read and DataError naming the file, the field and
-/// what is wrong when it is malformed.
+/// what is wrong when it is malformed, or when its parameters make no
+/// usable camera (an empty image domain, a sphere metric that is not
+/// finite or degenerate there). Files over 1 MiB are refused unread.
 CATAGEO_EXPORT UnifiedCamera readCalibration(const std::string& path,
+                                             CalibrationFormat* format = nullptr);
+CATAGEO_EXPORT UnifiedCamera readCalibration(const std::string& path, const CalibrationOptions& options,
                                              CalibrationFormat* format = nullptr);
 
 /// The same from text; `source` names it in error messages.
 CATAGEO_EXPORT UnifiedCamera parseCalibration(const std::string& text, const std::string& source,
+                                              CalibrationFormat* format = nullptr);
+CATAGEO_EXPORT UnifiedCamera parseCalibration(const std::string& text, const std::string& source,
+                                              const CalibrationOptions& options,
                                               CalibrationFormat* format = nullptr);
 
 /// The camera in catageo's own YAML format.

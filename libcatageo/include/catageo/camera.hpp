@@ -25,7 +25,9 @@
 namespace catageo {
 
 /// Shape of the mirror (or its absence) of a central catadioptric camera.
-enum class MirrorType { Planar, Parabolic, Hyperbolic, Elliptic };
+/// None: xi > 1, which no central mirror gives; the unified model then
+/// describes a lens (a fisheye, roughly), not a mirror.
+enum class MirrorType { Planar, Parabolic, Hyperbolic, Elliptic, None };
 
 CATAGEO_EXPORT const char* toString(MirrorType type);
 
@@ -89,8 +91,9 @@ class CATAGEO_EXPORT UnifiedCamera {
   cv::Matx33d cameraMatrix() const;
   bool hasDistortion() const noexcept;
 
-  /// The mirror family implied by xi: 0 planar, 1 parabolic, otherwise
-  /// hyperbolic (an ellipse has the same xi range and cannot be told apart).
+  /// The mirror family implied by xi: 0 planar, 1 parabolic, between them
+  /// hyperbolic (an ellipse has the same xi range and cannot be told
+  /// apart), above 1 None (no central mirror has such an xi).
   MirrorType mirrorType() const noexcept;
 
   /// Projects a point X (any non-zero length) to pixel u. Returns false, and
@@ -148,7 +151,8 @@ struct CATAGEO_EXPORT FloorPlane {
   double height = 0.0;              ///< h [m], > 0
   double max_radius = 10.0;         ///< [m]
 
-  /// The camera's floor: its floor_height (throws InvalidArgument if unset).
+  /// The camera's floor: its floor_height (throws DataError, field
+  /// floor_height, when the calibration has none).
   static FloorPlane of(const UnifiedCamera& camera, double max_radius = 10.0);
 };
 

@@ -1,0 +1,11 @@
+model: unified
+image_width: 100000
+image_height: 1
+xi: 0.9
+fx: 200
+fy: 200
+cx: 49999.5
+cy: 0
+skew: 0
+blind_radius: 0
+rim_radius: 0
