@@ -31,7 +31,7 @@ print("<!-- Made by docs/make_figures.sh from catageo run reports; do not edit. 
 print("| sample | planner | length m | min clearance m | mean clearance m |")
 print("|---|---|---|---|---|")
 for s in scenes:
-    r = json.load(open(f"{tmp}/{s}.report.json"))
+    r = json.load(open(f"{tmp}/{s}.report.json"))["frames"][0]
     c = r["comparison"]
     for k in ("riemannian", "euclidean"):
         name = f"Riemannian ({c['metric']})" if k == "riemannian" else "Euclidean"
@@ -40,7 +40,7 @@ print()
 print("| sample | free space s | Riemannian FM2 s | Euclidean FM2 s | pictures s | write s |")
 print("|---|---|---|---|---|---|")
 for s in scenes:
-    t = json.load(open(f"{tmp}/{s}.report.json"))["seconds"]
+    t = json.load(open(f"{tmp}/{s}.report.json"))["frames"][0]["seconds"]
     print(f"| {s} | {t['freespace']:.3f} | {t['plan_riemannian']:.3f} | {t['plan_euclidean']:.3f} | {t['pictures']:.3f} | {t['write']:.3f} |")
 PY
 echo "wrote docs/images and docs/comparison.md" >&2

@@ -28,13 +28,15 @@ include(GoogleTest)
 gtest_discover_tests(catageo_tests DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 600)
 
 if(CATAGEO_BUILD_TOOLS)
-  add_executable(catageo_cli_tests test_cli.cpp test_bad_input.cpp)
+  add_executable(catageo_cli_tests test_cli.cpp test_cli_commands.cpp test_run.cpp test_bad_input.cpp)
   find_package(nlohmann_json 3 REQUIRED)
   find_package(OpenCV 4 REQUIRED COMPONENTS videoio)
   target_link_libraries(catageo_cli_tests PRIVATE catageo::catageo opencv_imgcodecs opencv_imgproc opencv_videoio
     nlohmann_json::nlohmann_json GTest::gtest GTest::gtest_main)
   target_compile_definitions(catageo_cli_tests PRIVATE
     CATAGEO_CLI="$<TARGET_FILE:catageo_cli>"
+    CATAGEO_SMALL_CAMERA="${CMAKE_CURRENT_SOURCE_DIR}/fuzz/camera_200x150.yaml"
+    CATAGEO_SMALL_IMAGE="${CMAKE_CURRENT_SOURCE_DIR}/fuzz/corpus/run_image/hall.png"
     CATAGEO_TEST_DATA="${CMAKE_CURRENT_SOURCE_DIR}/data"
     CATAGEO_SAMPLE_DATA="${PROJECT_SOURCE_DIR}/data")
   add_dependencies(catageo_cli_tests catageo_cli)
@@ -42,3 +44,4 @@ if(CATAGEO_BUILD_TOOLS)
   add_test(NAME cli_camera COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/cli/test_camera_cli.sh
     $<TARGET_FILE:catageo_cli> ${CMAKE_CURRENT_SOURCE_DIR}/data)
 endif()
+

@@ -22,6 +22,11 @@ namespace clitest {
 inline const std::string kBinary = CATAGEO_CLI;
 inline const std::string kSamples = CATAGEO_SAMPLE_DATA;
 inline const std::string kHyperbolic = kSamples + "/calib/hyperbolic_800x600.yaml";
+// A quarter-size camera and image of the obstacles_indoor_parabolic sample
+// (the image-path fuzzer's): the whole method in a fraction of a second.
+inline const std::string kSmallCamera = CATAGEO_SMALL_CAMERA;
+inline const std::string kSmallImage = CATAGEO_SMALL_IMAGE;
+inline const std::string kSmallStartGoal = " --start 139.325,47.35 --goal 52.875,68.675";
 
 struct Outcome {
   int code;
@@ -39,16 +44,25 @@ class Cli : public ::testing::Test {
 
   std::string path(const std::string& name) const { return (dir_ / name).string(); }
 
-  Outcome run(const std::string& args) const {
-    const std::string out = path("stdout.txt"), err = path("stderr.txt");
-    const int status = std::system((kBinary + " " + args + " >" + out + " 2>" + err + " </dev/null").c_str());
-    auto slurp = [](const std::string& p) {
-      std::ifstream in(p);
-      std::stringstream ss;
-      ss << in.rdbuf();
-      return ss.str();
-    };
-    return {WIFEXITED(status) ? WEXITSTATUS(status) : -1, slurp(out), slurp(err)};
+  /// Runs catageo with `args` in the scratch folder, stdin empty.
+  Outcome run(const std::string& args) const { return runWith(args, "", ""); }
+
+  /// The same with `input` on stdin and stdout into `stdout_path` (empty:
+  /// a file of the scratch folder, returned as Outcome::out).
+  Outcome runWith(const std::string& args, const std::string& input, const std::string& stdout_path) const {
+    const std::string in = path("stdin.txt"), err = path("stderr.txt");
+    const std::string out = stdout_path.empty() ? path("stdout.txt") : stdout_path;
+    std::ofstream(in, std::ios::binary) << input;
+    const int status = std::system(("cd '" + dir_.string() + "' && " + kBinary + " " + args + " >" + out + " 2>" +
+                                    err + " <" + in).c_str());
+    return {WIFEXITED(status) ? WEXITSTATUS(status) : -1, stdout_path.empty() ? slurp(out) : "", slurp(err)};
+  }
+
+  static std::string slurp(const std::string& p) {
+    std::ifstream in(p, std::ios::binary);
+    std::stringstream ss;
+    ss << in.rdbuf();
+    return ss.str();
   }
 
   fs::path dir_;
@@ -61,3 +75,6 @@ using clitest::Outcome;
 using clitest::kBinary;
 using clitest::kHyperbolic;
 using clitest::kSamples;
+using clitest::kSmallCamera;
+using clitest::kSmallImage;
+using clitest::kSmallStartGoal;

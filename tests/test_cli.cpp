@@ -182,12 +182,24 @@ TEST_F(Cli, RunWritesEverythingAndAReport) {
   EXPECT_NE(report.find("\"riemannian_keeps_more_clearance\": true"), std::string::npos) << report;
   EXPECT_NE(report.find("\"freespace\""), std::string::npos);
   EXPECT_NE(r.out.find("\"comparison\""), std::string::npos);
-  // Several images: a folder each and a list.
+  // The same shape on stdout and in report.json, for one input as for several.
+  const nlohmann::json printed = nlohmann::json::parse(r.out), written = nlohmann::json::parse(report);
+  EXPECT_EQ(printed, written);
+  ASSERT_EQ(written["frames"].size(), 1u);
+  EXPECT_EQ(written["frames"][0]["input"], kScene + ".png");
+  EXPECT_EQ(written["frames_processed"], 1);
+  EXPECT_EQ(written["frames_failed"], 0);
+  // Several images: a folder each (the same file twice: its name, then a
+  // number) and a list.
   const Outcome many = run("run " + kScene + ".png " + kScene + ".png --calib " + kScene + ".yaml" + kStartGoal +
                            " --outdir " + path("many") + " -q --overwrite");
   EXPECT_EQ(many.code, 0) << many.err;
-  EXPECT_TRUE(fs::exists(dir_ / "many" / "report.json"));
-  EXPECT_TRUE(fs::exists(dir_ / "many" / "obstacles_indoor_parabolic" / "paths.png"));
+  const nlohmann::json list = nlohmann::json::parse(readFile(path("many/report.json")));
+  ASSERT_EQ(list["frames"].size(), 2u);
+  EXPECT_EQ(list["frames"][0]["outdir"], "obstacles_indoor_parabolic_png");
+  EXPECT_EQ(list["frames"][1]["outdir"], "obstacles_indoor_parabolic_png_2");
+  EXPECT_TRUE(fs::exists(dir_ / "many" / "obstacles_indoor_parabolic_png" / "paths.png"));
+  EXPECT_TRUE(fs::exists(dir_ / "many" / "obstacles_indoor_parabolic_png_2" / "report.json"));
 }
 
 TEST_F(Cli, RunTakesAVideo) {
@@ -204,6 +216,8 @@ TEST_F(Cli, RunTakesAVideo) {
   EXPECT_TRUE(fs::exists(dir_ / "video" / "frame_00000" / "report.json"));
   EXPECT_TRUE(fs::exists(dir_ / "video" / "frame_00001" / "paths.png"));
   const nlohmann::json all = nlohmann::json::parse(readFile(path("video/report.json")));
-  ASSERT_EQ(all.size(), 2u);
-  EXPECT_TRUE(all[1]["comparison"]["riemannian_keeps_more_clearance"].get<bool>());
+  ASSERT_EQ(all["frames"].size(), 2u);
+  EXPECT_EQ(all["frames"][1]["input"], path("in.avi") + " frame 1");
+  EXPECT_TRUE(all["frames"][1]["comparison"]["riemannian_keeps_more_clearance"].get<bool>());
+  EXPECT_EQ(all["videos"][0]["frames_decoded"], 2);
 }

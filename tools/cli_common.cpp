@@ -2,20 +2,27 @@
 #include "cli_common.hpp"
 
 #include <catageo/error.hpp>
+#include <catageo/mesh.hpp>
 #include <catageo/planning.hpp>
 
+#include <cerrno>
 #include <cmath>
 #include <cstdio>
 #include <cstdlib>
+#include <cstring>
 #include <iostream>
 #include <sstream>
 
 namespace catageo::cli {
 
+const char* const kExitCodes =
+    "0 success, 3 no path (start or goal not free, or not connected), 64 usage, 65 bad data, "
+    "66 no input, 70 internal error, 73 cannot create or write an output (stdout included)";
+
 void addCommonOptions(CLI::App& app, Common& common) {
-  app.add_flag("--json", common.json, "Print a machine-readable JSON summary on stdout");
+  app.add_flag("--json", common.json, "Print one JSON object summing up what was done on stdout");
   app.add_flag("-q,--quiet", common.quiet, "Print nothing but errors on stderr");
-  app.add_flag("-v,--verbose", common.verbose, "More messages on stderr (repeat for more)");
+  app.add_flag("-v,--verbose", common.verbose, "Say what each step did on stderr (repeat for more)");
 }
 
 void addCalibrationOptions(CLI::App& app, CalibrationArgs& args) {
@@ -23,8 +30,18 @@ void addCalibrationOptions(CLI::App& app, CalibrationArgs& args) {
   app.add_option("--camera", args.camera, "The camera of a Kalibr camchain with several (cam0, cam1, ...)");
 }
 
-UnifiedCamera loadCamera(const CalibrationArgs& args, CalibrationFormat* format) {
-  return readCalibration(args.path, CalibrationOptions{args.camera}, format);
+UnifiedCamera loadCamera(const CalibrationArgs& args, const Common& common, const std::string& sub,
+                         CalibrationFormat* format) {
+  CalibrationFormat f{};
+  const UnifiedCamera cam = readCalibration(args.path, CalibrationOptions{args.camera}, &f);
+  if (format) *format = f;
+  const CameraParameters& p = cam.parameters();
+  verbose(common, sub,
+          "read " + args.path + (args.camera.empty() ? "" : " (" + args.camera + ")") + ": " + toString(f) + ", " +
+              std::to_string(p.image_size.width) + "x" + std::to_string(p.image_size.height) + ", xi " +
+              std::to_string(p.xi) + ", mirror " + toString(cam.mirrorType()) +
+              (p.floor_height > 0 ? ", floor " + std::to_string(p.floor_height) + " m below" : ", no floor height"));
+  return cam;
 }
 
 std::vector<double> parseTuple(const std::string& text, size_t n, const std::string& what) {
@@ -39,7 +56,7 @@ std::vector<double> parseTuple(const std::string& text, size_t n, const std::str
                                            " comma-separated numbers");
     out.push_back(v);
   }
-  if (out.size() != n)
+  if (out.size() != n || (!text.empty() && text.back() == ','))
     throw CLI::ValidationError(what, "'" + text + "' is not " + std::to_string(n) +
                                          " comma-separated numbers");
   return out;
@@ -72,27 +89,68 @@ void error(const std::string& sub, const std::string& message) {
 }
 
 void info(const Common& c, const std::string& sub, const std::string& message) {
-  if (!c.quiet) std::cerr << "catageo " << sub << ": " << message << std::endl;
+  if (!c.quiet) error(sub, message);
+}
+
+void verbose(const Common& c, const std::string& sub, const std::string& message) {
+  if (c.verbose > 0 && !c.quiet) error(sub, message);
+}
+
+void printOut(const std::string& text) {
+  errno = 0;
+  std::cout << text << std::flush;
+  if (!std::cout) {
+    const int e = errno;
+    std::cout.clear();
+    throw IoError("stdout", IoError::Operation::Write,
+                  std::string("write failed") + (e ? std::string(": ") + std::strerror(e) : std::string()));
+  }
+}
+
+void printJson(const nlohmann::json& j) { printOut(j.dump(2) + "\n"); }
+
+void refuseJsonOnStdout(const Common& c, const std::string& output, const std::string& option) {
+  if (c.json && output == "-")
+    throw InvalidArgument("--json and " + option + " - both print on stdout: write the output to a file");
+}
+
+void checkPixelGridFits(const UnifiedCamera& camera, const std::string& calib) {
+  const cv::Size size = camera.imageSize();
+  const double pixels = static_cast<double>(size.width) * size.height;
+  const long long limit = maxMeshVertices();
+  if (pixels <= static_cast<double>(limit)) return;
+  // The domain counted every s pixels, s chosen for about 2^20 samples.
+  const int s = std::max(1, static_cast<int>(std::ceil(std::sqrt(pixels / (1 << 20)))));
+  long long count = 0;
+  for (int y = 0; y < size.height; y += s)
+    for (int x = 0; x < size.width; x += s) count += camera.inMirror(cv::Point2d(x, y));
+  const double estimate = static_cast<double>(count) * s * s;
+  if (estimate > 1.02 * static_cast<double>(limit))  // beyond what counting every s pixels can miss
+    throw SizeLimitError(calib, "the image domain of the " + std::to_string(size.width) + "x" +
+                                    std::to_string(size.height) + " calibration has about " +
+                                    std::to_string(static_cast<long long>(estimate)) +
+                                    " pixels, a pixel grid over the limit of " + std::to_string(limit) +
+                                    " vertices; set CATAGEO_MAX_MESH_VERTICES to raise it",
+                         limit);
+}
+
+int exitCodeOf(const catageo::Error& e) {
+  if (const auto* io = dynamic_cast<const IoError*>(&e))
+    return io->operation() == IoError::Operation::Read ? kNoInput : kCannotCreate;
+  if (dynamic_cast<const PlanningError*>(&e)) return kNoPath;
+  if (dynamic_cast<const InvalidArgument*>(&e)) return kUsage;
+  return kDataError;  // DataError, SizeLimitError and the rest
 }
 
 int guarded(const std::string& sub, const Action& action) {
   try {
     return action();
-  } catch (const catageo::IoError& e) {
-    error(sub, e.what());
-    return e.operation() == catageo::IoError::Operation::Read ? kNoInput : kCannotCreate;
-  } catch (const catageo::PlanningError& e) {
-    error(sub, e.what());
-    return kNoPath;
-  } catch (const catageo::DataError& e) {
-    error(sub, e.what());
-    return kDataError;
-  } catch (const catageo::InvalidArgument& e) {
-    error(sub, e.what());
-    return kUsage;
   } catch (const catageo::Error& e) {
     error(sub, e.what());
-    return kDataError;
+    return exitCodeOf(e);
+  } catch (const CLI::ValidationError& e) {
+    error(sub, e.what());
+    return kUsage;
   } catch (const std::bad_alloc&) {
     error(sub, "out of memory");
     return kInternal;

@@ -1,10 +1,11 @@
 // SPDX-License-Identifier: GPL-3.0-or-later
 //
-// What every catageo subcommand shares: exit codes, messages, argument
-// parsing helpers.
+// What every catageo subcommand shares: exit codes, messages, stdout,
+// argument parsing helpers, the calibration options.
 #pragma once
 
 #include <catageo/calibration.hpp>
+#include <catageo/error.hpp>
 
 #include <CLI/CLI.hpp>
 #include <nlohmann/json.hpp>
@@ -25,9 +26,12 @@ enum Exit : int {
   kDataError = 65,    // input data malformed (image, calibration, mask)
   kNoInput = 66,      // an input file does not exist or cannot be read
   kInternal = 70,     // a bug: please report it
-  kCannotCreate = 73, // an output file cannot be created
+  kCannotCreate = 73, // an output file cannot be created or written (stdout included)
   kIoError = 74,      // other read/write failure
 };
+
+/// The exit codes as the man pages and --help list them.
+extern const char* const kExitCodes;
 
 /// Options shared by all subcommands.
 struct Common {
@@ -45,8 +49,9 @@ struct CalibrationArgs {
 
 void addCalibrationOptions(CLI::App& app, CalibrationArgs& args);
 
-/// Reads the calibration.
-UnifiedCamera loadCamera(const CalibrationArgs& args, CalibrationFormat* format = nullptr);
+/// Reads the calibration; with -v says what it is.
+UnifiedCamera loadCamera(const CalibrationArgs& args, const Common& common, const std::string& sub,
+                         CalibrationFormat* format = nullptr);
 
 /// A subcommand: registers its options, returns the action to run.
 using Action = std::function<int()>;
@@ -62,7 +67,31 @@ CLI::Validator tupleValidator(size_t n);
 
 /// Prints a message to stderr as "catageo SUB: message".
 void error(const std::string& sub, const std::string& message);
+/// The same unless -q.
 void info(const Common& c, const std::string& sub, const std::string& message);
+/// The same with -v (and not -q): what a step did.
+void verbose(const Common& c, const std::string& sub, const std::string& message);
+
+/// Writes to stdout and flushes; throws IoError ("stdout", exit 73) when
+/// the write fails (a full disk, a closed pipe): data is never lost silently.
+void printOut(const std::string& text);
+/// printOut of one JSON object (the --json summaries).
+void printJson(const nlohmann::json& j);
+
+/// Throws InvalidArgument (exit 64) when --json and an output of "-" would
+/// both print on stdout.
+void refuseJsonOnStdout(const Common& c, const std::string& output, const std::string& option);
+
+/// Throws SizeLimitError (exit 65) unless the pixel grid of the camera's
+/// image domain (one vertex per pixel) fits maxMeshVertices(): commands
+/// that mesh the whole domain check this before they read any image. The
+/// domain is counted on a coarse lattice for large images, so the check
+/// costs milliseconds.
+void checkPixelGridFits(const UnifiedCamera& camera, const std::string& calib);
+
+/// The exit code of an error: 66 or 73 for IoError (reading, writing), 3
+/// for PlanningError, 64 for InvalidArgument, 65 for the rest.
+int exitCodeOf(const catageo::Error& e);
 
 /// Runs a subcommand's action, mapping the catageo::Error family and other
 /// exceptions to exit codes with one message on stderr.

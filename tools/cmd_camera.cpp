@@ -13,6 +13,10 @@
 #include <memory>
 #include <sstream>
 
+#include <algorithm>
+#include <cctype>
+#include <cmath>
+
 namespace catageo::cli {
 namespace {
 
@@ -80,7 +84,7 @@ void printSummary(const nlohmann::json& j) {
      << "\n"
      << "floor height  "
      << (j["floor_height"].get<double>() > 0 ? fmt(j["floor_height"]) + " m" : "unknown") << "\n";
-  std::cout << os.str();
+  printOut(os.str());
 }
 
 // One point request: lift (2 numbers) or project (3 numbers).
@@ -101,10 +105,80 @@ Result projectOne(const UnifiedCamera& cam, const std::vector<double>& X) {
   return {X, ok ? std::vector<double>{u[0], u[1]} : std::vector<double>(2, NAN), ok};
 }
 
-int run(const CameraOptions& o) {
-  CalibrationFormat format{};
-  const UnifiedCamera cam = loadCamera(o.calib, &format);
+// The fields of one line of points: comma-separated (spaces around them
+// allowed), or separated by spaces when the line has no comma.
+std::vector<std::string> fieldsOf(const std::string& line) {
+  std::vector<std::string> fields;
+  const bool commas = line.find(',') != std::string::npos;
+  std::string field;
+  std::istringstream in(line);
+  if (commas) {
+    while (std::getline(in, field, ',')) {
+      const auto a = field.find_first_not_of(" \t"), b = field.find_last_not_of(" \t");
+      fields.push_back(a == std::string::npos ? "" : field.substr(a, b - a + 1));
+    }
+    if (line.back() == ',') fields.push_back("");
+  } else {
+    while (in >> field) fields.push_back(field);
+  }
+  return fields;
+}
 
+bool isNumber(const std::string& f, double& v) {
+  char* end = nullptr;
+  v = std::strtod(f.c_str(), &end);
+  return !f.empty() && end != f.c_str() && *end == '\0' && std::isfinite(v);
+}
+
+bool isName(const std::string& f) {
+  return !f.empty() && std::isalpha(static_cast<unsigned char>(f[0])) &&
+         std::all_of(f.begin(), f.end(), [](char c) { return std::isalnum(static_cast<unsigned char>(c)) || c == '_'; });
+}
+
+// Points from stdin, one per line: n numbers. Blank lines and # comments
+// are skipped, and a first line of n names (u,v or X,Y,Z) is a header;
+// anything else is an error naming its line.
+std::vector<std::vector<double>> readPoints(std::istream& in, size_t n) {
+  std::vector<std::vector<double>> points;
+  std::string line;
+  bool first = true;
+  for (int lineno = 1; std::getline(in, line); ++lineno) {
+    if (!line.empty() && line.back() == '\r') line.pop_back();
+    const auto start = line.find_first_not_of(" \t");
+    if (start == std::string::npos || line[start] == '#') continue;
+    const std::vector<std::string> fields = fieldsOf(line.substr(start));
+    std::vector<double> v(fields.size());
+    bool numbers = fields.size() == n;
+    for (size_t i = 0; numbers && i < n; ++i) numbers = isNumber(fields[i], v[i]);
+    if (numbers) {
+      points.push_back(v);
+    } else if (!(first && fields.size() == n && std::all_of(fields.begin(), fields.end(), isName))) {
+      std::string shown = line.size() > 60 ? line.substr(0, 60) + "..." : line;
+      for (char& c : shown)
+        if (static_cast<unsigned char>(c) < 0x20) c = '?';
+      throw DataError("stdin", "", "line " + std::to_string(lineno) + ": expected " + std::to_string(n) +
+                                       (n == 2 ? " numbers u,v" : " numbers X,Y,Z") + ", got '" + shown + "'");
+    }
+    first = false;
+  }
+  if (in.bad()) throw IoError("stdin", IoError::Operation::Read, "read failed");
+  if (points.empty())
+    throw DataError("stdin", "", std::string("no point given: expected lines of ") + (n == 2 ? "u,v" : "X,Y,Z"));
+  return points;
+}
+
+int run(const CameraOptions& o) {
+  const bool to_stdout = o.write_calib == "-";
+  if (to_stdout && (o.common.json || !o.lift.empty() || !o.project.empty() || !o.stdin_mode.empty()))
+    throw InvalidArgument("--write-calib - prints the calibration on stdout: it goes with no --json, --lift, "
+                          "--project or --stdin");
+  CalibrationFormat format{};
+  const UnifiedCamera cam = loadCamera(o.calib, o.common, "camera", &format);
+
+  if (to_stdout) {
+    printOut(formatCalibration(cam));
+    return kOk;
+  }
   if (!o.write_calib.empty()) {
     writeCalibration(o.write_calib, cam, o.overwrite);
     info(o.common, "camera", "wrote " + o.write_calib);
@@ -114,27 +188,10 @@ int run(const CameraOptions& o) {
   for (const auto& t : o.lift) lifted.push_back(liftOne(cam, parseTuple(t, 2, "--lift")));
   for (const auto& t : o.project) projected.push_back(projectOne(cam, parseTuple(t, 3, "--project")));
   if (!o.stdin_mode.empty()) {
-    const size_t n = o.stdin_mode == "lift" ? 2 : 3;
-    std::string line;
-    int lineno = 0;
-    while (std::getline(std::cin, line)) {
-      ++lineno;
-      const auto first = line.find_first_not_of(" \t\r");
-      if (first == std::string::npos || line[first] == '#') continue;
-      std::string clean;
-      for (char c : line)
-        if (c != ' ' && c != '\t' && c != '\r') clean += c;
-      std::vector<double> v;
-      try {
-        v = parseTuple(clean, n, "stdin");
-      } catch (const CLI::ValidationError&) {
-        if (lineno == 1) continue;  // a header line
-        throw DataError("stdin", "", "line " + std::to_string(lineno) + ": expected " +
-                                         std::to_string(n) + " comma-separated numbers, got '" +
-                                         line + "'");
-      }
-      (n == 2 ? lifted : projected).push_back(n == 2 ? liftOne(cam, v) : projectOne(cam, v));
-    }
+    const bool lift = o.stdin_mode == "lift";
+    for (const auto& v : readPoints(std::cin, lift ? 2 : 3))
+      (lift ? lifted : projected).push_back(lift ? liftOne(cam, v) : projectOne(cam, v));
+    verbose(o.common, "camera", "read " + std::to_string(lift ? lifted.size() : projected.size()) + " points from stdin");
   }
 
   const bool points = !lifted.empty() || !projected.empty();
@@ -154,21 +211,23 @@ int run(const CameraOptions& o) {
     };
     if (!lifted.empty()) j["lift"] = list(lifted, "pixel", "sphere");
     if (!projected.empty()) j["project"] = list(projected, "point", "pixel");
-    std::cout << j.dump(2) << "\n";
+    printJson(j);
   } else if (points) {
+    std::ostringstream out;
     if (!lifted.empty()) {
-      std::cout << "u,v,sx,sy,sz,valid\n";
+      out << "u,v,sx,sy,sz,valid\n";
       for (const auto& r : lifted)
-        std::cout << fmt(r.in[0]) << "," << fmt(r.in[1]) << "," << fmt(r.out[0]) << ","
-                  << fmt(r.out[1]) << "," << fmt(r.out[2]) << "," << (r.valid ? 1 : 0) << "\n";
+        out << fmt(r.in[0]) << "," << fmt(r.in[1]) << "," << fmt(r.out[0]) << "," << fmt(r.out[1]) << ","
+            << fmt(r.out[2]) << "," << (r.valid ? 1 : 0) << "\n";
     }
     if (!projected.empty()) {
-      std::cout << "X,Y,Z,u,v,valid\n";
+      out << "X,Y,Z,u,v,valid\n";
       for (const auto& r : projected)
-        std::cout << fmt(r.in[0]) << "," << fmt(r.in[1]) << "," << fmt(r.in[2]) << ","
-                  << fmt(r.out[0]) << "," << fmt(r.out[1]) << "," << (r.valid ? 1 : 0) << "\n";
+        out << fmt(r.in[0]) << "," << fmt(r.in[1]) << "," << fmt(r.in[2]) << "," << fmt(r.out[0]) << ","
+            << fmt(r.out[1]) << "," << (r.valid ? 1 : 0) << "\n";
     }
-  } else {
+    printOut(out.str());
+  } else if (o.write_calib.empty()) {  // nothing else asked for: what the calibration says
     printSummary(describe(cam, format));
   }
   return kOk;
@@ -183,8 +242,15 @@ void addCameraCommand(CLI::App& app, int& exit_code) {
       "Prints the calibration (mirror type, horizon, rim and blind-spot radii), or projects "
       "and lifts points. Points come from --lift/--project or as CSV lines on stdin "
       "(--stdin); results are CSV on stdout (u,v,sx,sy,sz,valid for lift; X,Y,Z,u,v,valid "
-      "for project), or JSON with --json. Reads catageo, OpenCV omnidir and Kalibr "
-      "calibrations (--camera names the camera of a camchain with several).");
+      "for project), or JSON with --json. Lines on stdin hold the numbers separated by commas "
+      "(or by spaces alone); blank lines, # comments and a first line of names (u,v or X,Y,Z) are "
+      "skipped, any other line is an error naming its number. Reads catageo, OpenCV omnidir and "
+      "Kalibr calibrations (--camera names the camera of a camchain with several).\n\n"
+      "Examples:\n"
+      "  $ catageo camera --calib C.yaml\n"
+      "  $ catageo camera --calib C.yaml --lift 500,300 --project 1,0,0.7\n"
+      "  $ printf 'X,Y,Z\\n1,0,0\\n' | catageo camera --calib C.yaml --stdin project --json\n"
+      "  $ catageo camera --calib camchain.yaml --camera cam1 --write-calib C.yaml");
   addCalibrationOptions(*sub, o->calib);
   sub->add_option("--lift", o->lift, "Lift pixel U,V to the unit sphere (repeatable)")
       ->check(tupleValidator(2));
@@ -194,7 +260,7 @@ void addCameraCommand(CLI::App& app, int& exit_code) {
                                             "'project' (X,Y,Z)")
       ->check(CLI::IsMember({"lift", "project"}));
   sub->add_option("--write-calib", o->write_calib,
-                  "Write the calibration in catageo's own format to this file");
+                  "Write the calibration in catageo's own format to this file (- for stdout)");
   sub->add_flag("--overwrite", o->overwrite, "Replace an existing --write-calib file");
   addCommonOptions(*sub, o->common);
   sub->callback([o, &exit_code] { exit_code = guarded("camera", [o] { return run(*o); }); });

@@ -14,7 +14,6 @@
 
 #include <opencv2/imgproc.hpp>
 
-#include <iostream>
 #include <memory>
 
 namespace catageo::cli {
@@ -39,20 +38,21 @@ const char* unitOf(const std::string& metric) {
 }
 
 int run(const DistanceOptions& o) {
-  const UnifiedCamera cam = loadCamera(o.calib);
+  refuseJsonOnStdout(o.common, o.output, "-o");
+  checkImageOutput(o.output, CV_32F, o.overwrite, o.output == "-" ? ".tiff" : "");
+  const UnifiedCamera cam = loadCamera(o.calib, o.common, "distance");
   const cv::Size size = cam.imageSize();
+  if (o.mesh == "grid") checkPixelGridFits(cam, o.calib.path);
 
   MetricField metric = MetricField::euclidean();
-  if (o.metric == "sphere") {
-    metric = MetricField::sphere(cam);
-  } else if (o.metric == "floor") {
-    metric = MetricField::floor(cam, FloorPlane::of(cam, o.floor_radius));  // DataError without floor_height
-  }
+  if (o.metric == "sphere") metric = MetricField::sphere(cam);
+  else if (o.metric == "floor") metric = MetricField::floor(cam, FloorPlane::of(cam, o.floor_radius));
 
   // The domain: the mirror annulus, or the free space of a mask inside it.
   cv::Mat domain = cam.domainMask();
   if (!o.mask.empty()) {
     const cv::Mat mask = readCameraMask(o.mask, cam);
+    verbose(o.common, "distance", "read " + o.mask + ": " + std::to_string(cv::countNonZero(mask)) + " free pixels");
     domain &= (mask != 0);
     if (cv::countNonZero(domain) == 0) throw DataError(o.mask, "", "no free pixel inside the mirror");
   }
@@ -65,7 +65,7 @@ int run(const DistanceOptions& o) {
     mesh = o.mask.empty() ? meshAnnulus(cam, co) : meshFromMask(domain, co);
   }
   if (o.common.verbose > 0)  // costs a metric evaluation per triangle
-    info(o.common, "distance", "mesh: " + meshStatistics(mesh, metric).briefReport());
+    verbose(o.common, "distance", "mesh (" + o.mesh + "): " + meshStatistics(mesh, metric).briefReport());
   else
     info(o.common, "distance", "mesh: " + std::to_string(mesh.vertexCount()) + " vertices, " +
                                    std::to_string(mesh.triangleCount()) + " triangles");
@@ -91,7 +91,7 @@ int run(const DistanceOptions& o) {
   writeImage(o.output, D, o.overwrite, o.output == "-" ? ".tiff" : "");
   if (o.output != "-") info(o.common, "distance", "wrote " + o.output + " (CV_32F, " + unitOf(o.metric) + ")");
 
-  if (o.common.json && o.output != "-") {
+  if (o.common.json) {
     double lo = 0, hi = 0;
     cv::minMaxIdx(D, &lo, &hi, nullptr, nullptr, D == D);  // finite values only
     nlohmann::json j;
@@ -105,7 +105,7 @@ int run(const DistanceOptions& o) {
     j["seconds"] = summary.seconds;
     j["stop_reason"] = toString(summary.reason);
     j["max_distance"] = hi;
-    std::cout << j.dump(2) << "\n";
+    printJson(j);
   }
   return kOk;
 }
@@ -120,15 +120,16 @@ void addDistanceCommand(CLI::App& app, int& exit_code) {
       "domain and writes a single-channel 32-bit float TIFF the size of the image: radians for "
       "--metric sphere, metres for floor, pixels for euclidean, NaN where nothing was computed. "
       "With --mask (8-bit, 255 = free) the sources are the mask's boundary: the distance "
-      "transform inside the free space.");
+      "transform inside the free space. -o must be a TIFF: other formats cannot keep the values.\n\n"
+      "Examples:\n"
+      "  $ catageo distance --calib C.yaml --source 500,300 -o d.tiff --json\n"
+      "  $ catageo distance --calib C.yaml --metric floor --mask free.png --mesh cdt -o clearance.tiff");
   addCalibrationOptions(*sub, o->calib);
   sub->add_option("--metric", o->metric, "sphere (rad), floor (m) or euclidean (px)")
       ->check(CLI::IsMember({"sphere", "floor", "euclidean"}))
       ->capture_default_str();
-  auto* src = sub->add_option("--source", o->sources, "Point source X,Y in pixels (repeatable)")
-                  ->check(tupleValidator(2));
-  auto* mask = sub->add_option("--mask", o->mask, "Free-space mask: distance from its boundary");
-  src->excludes(mask);
+  sub->add_option("--source", o->sources, "Point source X,Y in pixels (repeatable)")->check(tupleValidator(2));
+  sub->add_option("--mask", o->mask, "Free-space mask: distance from its boundary");
   sub->add_option("--mesh", o->mesh, "grid (every pixel) or cdt (CGAL constrained Delaunay)")
       ->check(CLI::IsMember({"grid", "cdt"}))
       ->capture_default_str();
@@ -140,12 +141,12 @@ void addDistanceCommand(CLI::App& app, int& exit_code) {
   sub->add_option("--floor-radius", o->floor_radius, "Largest floor radius for --metric floor [m]")
       ->check(CLI::PositiveNumber)
       ->capture_default_str();
-  sub->add_option("-o,--output", o->output, "Output TIFF (- for stdout)")->required();
+  sub->add_option("-o,--output", o->output, "Output float TIFF (- for stdout)")->required();
   sub->add_flag("--overwrite", o->overwrite, "Replace an existing output file");
   addCommonOptions(*sub, o->common);
   sub->callback([o, &exit_code] {
-    if (o->sources.empty() && o->mask.empty()) {
-      error("distance", "give --source X,Y (one or more) or --mask MASK.png");
+    if (o->sources.empty() == o->mask.empty()) {
+      error("distance", "give --source X,Y (one or more) or --mask MASK.png, not both");
       exit_code = kUsage;
       return;
     }

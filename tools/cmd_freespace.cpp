@@ -5,11 +5,9 @@
 #include "commands.hpp"
 #include "pipeline.hpp"
 
-#include <catageo/calibration.hpp>
 #include <catageo/freespace.hpp>
 #include <catageo/io.hpp>
 
-#include <iostream>
 #include <memory>
 
 namespace catageo::cli {
@@ -24,22 +22,35 @@ struct FreeSpaceCommand {
 };
 
 int run(const FreeSpaceCommand& o) {
-  const UnifiedCamera cam = loadCamera(o.calib);
+  refuseJsonOnStdout(o.common, o.output, "-o");
+  checkImageOutput(o.output, CV_8U, o.overwrite, o.output == "-" ? ".png" : "");
+  if (!o.distance.empty()) checkImageOutput(o.distance, CV_32F, o.overwrite);
+  const UnifiedCamera cam = loadCamera(o.calib, o.common, "freespace");
+  checkPixelGridFits(cam, o.calib.path);
   const cv::Mat image = readCameraImage(o.image, cam);
+  verbose(o.common, "freespace", "read " + o.image);
   FreeSpaceOptions fo;
   fo.threshold = o.threshold;
   fo.hybrid_lambda = o.hybrid;
   const FreeSpace fs = extractFreeSpace(image, cam, fo);
-  writeImage(o.output, fs.mask, o.overwrite, o.output == "-" ? ".png" : "");
-  if (!o.distance.empty()) writeImage(o.distance, fs.distance, o.overwrite);
   const int free = cv::countNonZero(fs.mask);
+  verbose(o.common, "freespace", "colour front and threshold: " + std::to_string(fs.seconds) + " s");
+  writeImage(o.output, fs.mask, o.overwrite, o.output == "-" ? ".png" : "");
+  if (o.output != "-") verbose(o.common, "freespace", "wrote " + o.output);
+  if (!o.distance.empty()) {
+    writeImage(o.distance, fs.distance, o.overwrite);
+    verbose(o.common, "freespace", "wrote " + o.distance);
+  }
   info(o.common, "freespace", std::to_string(free) + " free pixels, threshold " + std::to_string(fs.threshold) +
                                   ", " + std::to_string(fs.holes.size()) + " holes");
-  if (o.common.json && o.output != "-") {
-    nlohmann::json j = {{"output", o.output},       {"free_pixels", free},
-                        {"threshold", fs.threshold}, {"outlines", fs.outlines.size()},
-                        {"holes", fs.holes.size()},  {"seconds", fs.seconds}};
-    std::cout << j.dump(2) << "\n";
+  if (o.common.json) {
+    printJson({{"output", o.output},
+               {"distance", o.distance.empty() ? nlohmann::json(nullptr) : nlohmann::json(o.distance)},
+               {"free_pixels", free},
+               {"threshold", fs.threshold},
+               {"outlines", fs.outlines.size()},
+               {"holes", fs.holes.size()},
+               {"seconds", fs.seconds}});
   }
   return kOk;
 }
@@ -51,7 +62,11 @@ void addFreeSpaceCommand(CLI::App& app, int& exit_code) {
   CLI::App* sub = app.add_subcommand("freespace", "Free-space mask of a colour image");
   sub->footer("Marches the colour structure-tensor metric from a ring around the blind spot and "
               "thresholds the colour distance at the first valley of its histogram (or at "
-              "--threshold). Writes an 8-bit mask, 255 = free, the size of the image.");
+              "--threshold). Writes an 8-bit mask, 255 = free, the size of the image; --distance "
+              "writes the colour distance as a float TIFF.\n\n"
+              "Examples:\n"
+              "  $ catageo freespace frame.png --calib C.yaml -o free.png\n"
+              "  $ catageo freespace frame.png --calib C.yaml -o - --distance dc.tiff > free.png");
   sub->add_option("image", o->image, "Colour image (- for stdin)")->required();
   addCalibrationOptions(*sub, o->calib);
   sub->add_option("-o,--output", o->output, "Output mask PNG (- for stdout)")->required();

@@ -5,13 +5,12 @@
 #include "commands.hpp"
 #include "pipeline.hpp"
 
-#include <catageo/calibration.hpp>
 #include <catageo/freespace.hpp>
 #include <catageo/io.hpp>
 #include <catageo/planning.hpp>
 
-#include <iostream>
 #include <memory>
+#include <optional>
 
 namespace catageo::cli {
 namespace {
@@ -27,12 +26,24 @@ struct PlanCommand {
 };
 
 int run(const PlanCommand& o) {
-  const UnifiedCamera cam = loadCamera(o.calib);
+  refuseJsonOnStdout(o.common, o.output, "-o");
+  // The output is refused (exists, not a file) before the work, and
+  // appears whole once the path is planned.
+  std::optional<AtomicFile> out;
+  if (o.output != "-") out.emplace(o.output, o.overwrite);
+  const UnifiedCamera cam = loadCamera(o.calib, o.common, "plan");
   cv::Mat free;
   if (!o.mask.empty()) {
     free = readCameraMask(o.mask, cam);
+    verbose(o.common, "plan", "read " + o.mask + ": " + std::to_string(cv::countNonZero(free)) + " free pixels");
   } else {
-    free = extractFreeSpace(readCameraImage(o.image, cam), cam).mask;
+    checkPixelGridFits(cam, o.calib.path);
+    const cv::Mat image = readCameraImage(o.image, cam);
+    const FreeSpace fs = extractFreeSpace(image, cam);
+    free = fs.mask;
+    verbose(o.common, "plan", "free space of " + o.image + ": " + std::to_string(cv::countNonZero(free)) +
+                                  " pixels, threshold " + std::to_string(fs.threshold) + ", " +
+                                  std::to_string(fs.seconds) + " s");
   }
   const auto s = parseTuple(o.start, 2, "--start"), g = parseTuple(o.goal, 2, "--goal");
   PlanningOptions po;
@@ -41,19 +52,24 @@ int run(const PlanCommand& o) {
   po.min_speed = o.min_speed;
   po.mesh.max_edge = o.max_edge;
   po.snap = o.snap;
-  const PlannedPath path = planPath(free, cam, {s[0], s[1]}, {g[0], g[1]}, po);
+  const PathPlanner planner(free, cam, po);
+  verbose(o.common, "plan", std::string(toString(po.metric)) + " metric, mesh of " +
+                                std::to_string(planner.mesh().vertexCount()) + " vertices, F1 and speed in " +
+                                std::to_string(planner.setupSeconds()) + " s");
+  const PlannedPath path = planner.plan({s[0], s[1]}, {g[0], g[1]});
   const nlohmann::json j = pathJson(path);
-  if (o.output == "-") {
-    std::cout << j.dump(2) << "\n";
-  } else {
-    writeFileAtomically(o.output, j.dump(2) + "\n", o.overwrite);
-    info(o.common, "plan", "wrote " + o.output + ": " + std::to_string(path.pixels.size()) + " points, " +
-                               std::to_string(path.length_px) + " px, min clearance " +
-                               std::to_string(path.min_clearance) + " " + j["clearance"]["unit"].get<std::string>());
-    if (o.common.json) {
-      std::cout << pathSummaryJson(j).dump(2) << "\n";
-    }
+  verbose(o.common, "plan", "F2 and backtracking: " + std::to_string(path.pixels.size()) + " points in " +
+                                std::to_string(path.seconds) + " s");
+  if (!out) {
+    printJson(j);
+    return kOk;
   }
+  out->write(j.dump(2) + "\n");
+  out->commit();
+  info(o.common, "plan", "wrote " + o.output + ": " + std::to_string(path.pixels.size()) + " points, " +
+                             std::to_string(path.length_px) + " px, min clearance " +
+                             std::to_string(path.min_clearance) + " " + j["clearance"]["unit"].get<std::string>());
+  if (o.common.json) printJson(pathSummaryJson(j));
   return kOk;
 }
 
@@ -67,10 +83,12 @@ void addPlanCommand(CLI::App& app, int& exit_code) {
               "else the sphere metric. Writes JSON: path ([[x, y], ...] in pixels), path_floor_m, "
               "lengths (px, rad, m), clearance (min, mean; in the metric's unit and in metres), "
               "velocity_profile. Exit code 3 when no path exists (start or goal not free, or not "
-              "connected).");
-  auto* img = sub->add_option("image", o->image, "Colour image");
-  auto* mask = sub->add_option("--mask", o->mask, "Free-space mask (8-bit, 255 = free) instead of an image");
-  img->excludes(mask);
+              "connected). --json prints the same without the per-point arrays.\n\n"
+              "Examples:\n"
+              "  $ catageo plan frame.png --calib C.yaml --start 558,190 --goal 213,276 -o path.json\n"
+              "  $ catageo plan --mask free.png --calib C.yaml --start 558,190 --goal 213,276 --metric sphere -o -");
+  sub->add_option("image", o->image, "Colour image");
+  sub->add_option("--mask", o->mask, "Free-space mask (8-bit, 255 = free) instead of an image");
   addCalibrationOptions(*sub, o->calib);
   sub->add_option("--start", o->start, "Start pixel X,Y")->required()->check(tupleValidator(2));
   sub->add_option("--goal", o->goal, "Goal pixel X,Y")->required()->check(tupleValidator(2));
@@ -89,7 +107,7 @@ void addPlanCommand(CLI::App& app, int& exit_code) {
   addCommonOptions(*sub, o->common);
   sub->callback([o, &exit_code] {
     if (o->image.empty() == o->mask.empty()) {
-      error("plan", "give an IMAGE or --mask MASK.png");
+      error("plan", "give an IMAGE or --mask MASK.png, not both");
       exit_code = kUsage;
       return;
     }

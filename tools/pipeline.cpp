@@ -29,35 +29,21 @@ std::vector<cv::Point> polyline(const std::vector<cv::Point2d>& p) {
 
 }  // namespace
 
-namespace {
+QuietStderr::QuietStderr() {
+  std::fflush(stderr);
+  saved_ = ::dup(2);
+  const int null = ::open("/dev/null", O_WRONLY | O_CLOEXEC);
+  if (saved_ >= 0 && null >= 0) ::dup2(null, 2);
+  if (null >= 0) ::close(null);
+}
 
-// Keeps the decoders' own messages (libpng, libjpeg) off stderr while it
-// lives: the error reaches the user once, through the exception. The CLI is
-// single-threaded, so silencing fd 2 hides nobody else's output.
-class QuietStderr {
- public:
-  QuietStderr() {
-    std::fflush(stderr);
-    saved_ = ::dup(2);
-    const int null = ::open("/dev/null", O_WRONLY);
-    if (saved_ >= 0 && null >= 0) ::dup2(null, 2);
-    if (null >= 0) ::close(null);
+QuietStderr::~QuietStderr() {
+  std::fflush(stderr);
+  if (saved_ >= 0) {
+    ::dup2(saved_, 2);
+    ::close(saved_);
   }
-  ~QuietStderr() {
-    std::fflush(stderr);
-    if (saved_ >= 0) {
-      ::dup2(saved_, 2);
-      ::close(saved_);
-    }
-  }
-  QuietStderr(const QuietStderr&) = delete;
-  QuietStderr& operator=(const QuietStderr&) = delete;
-
- private:
-  int saved_ = -1;
-};
-
-}  // namespace
+}
 
 cv::Mat readImageQuietly(const std::string& path, int flags) {
   const QuietStderr quiet;
@@ -72,19 +58,13 @@ void checkImageSize(const cv::Mat& m, const std::string& path, const UnifiedCame
 }
 
 cv::Mat readCameraImage(const std::string& path, const UnifiedCamera& camera) {
-  cv::Mat img = readImageQuietly(path, cv::IMREAD_COLOR);
-  checkImageSize(img, path, camera);
-  return img;
+  const QuietStderr quiet;
+  return readImage(path, cv::IMREAD_COLOR, camera.imageSize());
 }
 
 cv::Mat readCameraMask(const std::string& path, const UnifiedCamera& camera) {
-  cv::Mat m;
-  {
-    const QuietStderr quiet;
-    m = readMask(path);
-  }
-  checkImageSize(m, path, camera);
-  return m;
+  const QuietStderr quiet;
+  return readMask(path, camera.imageSize());
 }
 
 PathMetric pathMetricOf(const std::string& name, const UnifiedCamera& camera) {

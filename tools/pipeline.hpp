@@ -15,16 +15,31 @@
 
 namespace catageo::cli {
 
-/// catageo::readImage with the decoders' own messages (libpng, libjpeg)
-/// kept off stderr: the error reaches the user once, through the exception.
+/// Keeps stderr (fd 2) pointed at /dev/null while it lives: the decoders'
+/// own messages (libpng, libjpeg, FFmpeg, GStreamer) stay off it, and the
+/// error reaches the user once, through an exception. Only the thread that
+/// reads inputs uses it; no other thread of the CLI writes to stderr.
+class QuietStderr {
+ public:
+  QuietStderr();
+  ~QuietStderr();
+  QuietStderr(const QuietStderr&) = delete;
+  QuietStderr& operator=(const QuietStderr&) = delete;
+
+ private:
+  int saved_ = -1;
+};
+
+/// catageo::readImage, quietly.
 cv::Mat readImageQuietly(const std::string& path, int flags);
 
 /// Throws DataError unless the image has the calibration's size.
 void checkImageSize(const cv::Mat& image, const std::string& path, const UnifiedCamera& camera);
 
-/// Reads a colour image (grey images are expanded) of the calibration's size.
+/// Reads a colour image (grey images are expanded) of the calibration's
+/// size, refused from its header before decoding when the size differs.
 cv::Mat readCameraImage(const std::string& path, const UnifiedCamera& camera);
-/// Reads a mask (8-bit, one channel) of the calibration's size.
+/// Reads a mask (8-bit, one channel) of the calibration's size, the same way.
 cv::Mat readCameraMask(const std::string& path, const UnifiedCamera& camera);
 
 /// "sphere", "floor", "euclidean" to PathMetric; "riemannian" = floor when

@@ -3,17 +3,98 @@
 
 #include "pipeline.hpp"
 
+#include <catageo/error.hpp>
 #include <catageo/freespace.hpp>
 #include <catageo/planning.hpp>
 #include <catageo/views.hpp>
 
+#include <algorithm>
+#include <functional>
+#include <sstream>
+
 namespace catageo::cli {
+namespace {
+
+// The --outputs words, in the order of the help.
+const std::vector<std::pair<std::string, Output>> kOutputWords = {
+    {"report", kReport}, {"paths", kPaths}, {"maps", kMaps}, {"pictures", kPictures}, {"views", kViews}};
+
+// Every image file a frame may get, the output that asks for it, and
+// whether it needs the floor (the bird's-eye views).
+struct ImageFile {
+  const char* name;
+  Output output;
+  bool floor;
+};
+
+const ImageFile kImageFiles[] = {
+    {"mask.png", kMaps, false},
+    {"colour_distance.tiff", kMaps, false},
+    {"colour_distance.png", kPictures, false},
+    {"clearance_riemannian.tiff", kMaps, false},
+    {"clearance_riemannian.png", kPictures, false},
+    {"clearance_euclidean.tiff", kMaps, false},
+    {"clearance_euclidean.png", kPictures, false},
+    {"potential_riemannian.tiff", kMaps, false},
+    {"potential_riemannian.png", kPictures, false},
+    {"potential_euclidean.tiff", kMaps, false},
+    {"potential_euclidean.png", kPictures, false},
+    {"paths.png", kPictures, false},
+    {"birdseye.png", kViews, true},
+    {"birdseye_clearance.png", kViews, true},
+    {"panorama.png", kViews, false},
+};
+
+bool hasFloor(const UnifiedCamera& cam) { return cam.parameters().floor_height > 0.0; }
+
+bool wanted(const std::string& name, const FrameSettings& o, const UnifiedCamera& cam) {
+  for (const ImageFile& f : kImageFiles)
+    if (name == f.name) return (o.outputs & f.output) && (!f.floor || hasFloor(cam));
+  return false;
+}
+
+}  // namespace
+
+unsigned parseOutputs(const std::string& list) {
+  unsigned bits = 0;
+  std::stringstream ss(list);
+  std::string word;
+  while (std::getline(ss, word, ',')) {
+    const auto it = std::find_if(kOutputWords.begin(), kOutputWords.end(), [&](const auto& w) { return w.first == word; });
+    if (it == kOutputWords.end()) {
+      std::string all;
+      for (const auto& w : kOutputWords) all += (all.empty() ? "" : ",") + w.first;
+      throw InvalidArgument("--outputs: '" + word + "' is not one of " + all);
+    }
+    bits |= it->second;
+  }
+  if (!bits) throw InvalidArgument("--outputs: name at least one output");
+  return bits;
+}
+
+std::vector<std::string> outputNames(unsigned outputs) {
+  std::vector<std::string> names;
+  for (const auto& w : kOutputWords)
+    if (outputs & w.second) names.push_back(w.first);
+  return names;
+}
+
+std::vector<std::string> frameOutputFiles(const FrameSettings& o, const UnifiedCamera& cam) {
+  std::vector<std::string> files;
+  for (const ImageFile& f : kImageFiles)
+    if (wanted(f.name, o, cam)) files.push_back(f.name);
+  if (o.outputs & kPaths) files.insert(files.end(), {"path_riemannian.json", "path_euclidean.json"});
+  if (o.outputs & kReport) files.push_back("report.json");
+  return files;
+}
 
 FrameResult processFrame(const UnifiedCamera& cam, const cv::Mat& image, const FrameSettings& o) {
   FrameResult result;
   nlohmann::json& report = result.report;
   nlohmann::json stages;
   const cv::Point2d start = o.start, goal = o.goal;
+  // F1 and F2 are rasterised only for the maps and pictures.
+  const bool rasters = o.outputs & (kMaps | kPictures);
 
   auto t = Clock::now();
   const FreeSpace free = extractFreeSpace(image, cam);
@@ -24,7 +105,7 @@ FrameResult processFrame(const UnifiedCamera& cam, const cv::Mat& image, const F
   ro.metric = pathMetricOf(o.metric, cam);
   const PathPlanner riemannian(free.mask, cam, ro);
   cv::Mat f2r;
-  const PlannedPath pr = riemannian.plan(start, goal, f2r);
+  const PlannedPath pr = rasters ? riemannian.plan(start, goal, f2r) : riemannian.plan(start, goal);
   stages["plan_riemannian"] = secondsSince(t);
 
   t = Clock::now();
@@ -32,48 +113,52 @@ FrameResult processFrame(const UnifiedCamera& cam, const cv::Mat& image, const F
   eo.metric = PathMetric::Euclidean;
   const PathPlanner euclidean(free.mask, cam, eo);
   cv::Mat f2e;
-  const PlannedPath pe = euclidean.plan(start, goal, f2e);
+  const PlannedPath pe = rasters ? euclidean.plan(start, goal, f2e) : euclidean.plan(start, goal);
   stages["plan_euclidean"] = secondsSince(t);
 
   t = Clock::now();
-  const bool floor = cam.parameters().floor_height > 0.0;
+  const bool floor = hasFloor(cam);
   const std::vector<std::vector<cv::Point2d>> both = {pr.pixels, pe.pixels};
   const std::vector<cv::Scalar> colours = {kRiemannianColour, kEuclideanColour};
-  const cv::Mat f1r = riemannian.clearanceMap(), f1e = euclidean.clearanceMap();  // rasterised once
-  result.images = {
-      {"mask.png", free.mask},
-      {"colour_distance.tiff", free.distance},
-      {"colour_distance.png", colourMap(free.distance, {}, {})},
-      {"clearance_riemannian.tiff", f1r},
-      {"clearance_riemannian.png", colourMap(f1r, {pr.pixels}, {kRiemannianColour})},
-      {"clearance_euclidean.tiff", f1e},
-      {"clearance_euclidean.png", colourMap(f1e, {pe.pixels}, {kEuclideanColour})},
-      {"potential_riemannian.tiff", f2r},
-      {"potential_riemannian.png", colourMap(f2r, {pr.pixels}, {kRiemannianColour})},
-      {"potential_euclidean.tiff", f2e},
-      {"potential_euclidean.png", colourMap(f2e, {pe.pixels}, {kEuclideanColour})},
-      {"paths.png", drawPaths(image, both, colours)},
+  auto add = [&](const char* name, const std::function<cv::Mat()>& make) {
+    if (wanted(name, o, cam)) result.images.emplace_back(name, make());
   };
-  if (floor) {
+  if (rasters) {
+    const cv::Mat f1r = riemannian.clearanceMap(), f1e = euclidean.clearanceMap();  // rasterised once
+    add("mask.png", [&] { return free.mask; });
+    add("colour_distance.tiff", [&] { return free.distance; });
+    add("colour_distance.png", [&] { return colourMap(free.distance, {}, {}); });
+    add("clearance_riemannian.tiff", [&] { return f1r; });
+    add("clearance_riemannian.png", [&] { return colourMap(f1r, {pr.pixels}, {kRiemannianColour}); });
+    add("clearance_euclidean.tiff", [&] { return f1e; });
+    add("clearance_euclidean.png", [&] { return colourMap(f1e, {pe.pixels}, {kEuclideanColour}); });
+    add("potential_riemannian.tiff", [&] { return f2r; });
+    add("potential_riemannian.png", [&] { return colourMap(f2r, {pr.pixels}, {kRiemannianColour}); });
+    add("potential_euclidean.tiff", [&] { return f2e; });
+    add("potential_euclidean.png", [&] { return colourMap(f2e, {pe.pixels}, {kEuclideanColour}); });
+    add("paths.png", [&] { return drawPaths(image, both, colours); });
+  }
+  if ((o.outputs & kViews) && floor) {
     const FloorPlane fp = FloorPlane::of(cam, 1e6);
     const cv::Size bs = o.birdseye_size;
     cv::Mat mx, my;
     birdseyeMaps(cam, fp, bs, o.birdseye_scale, mx, my);
     const std::vector<std::vector<cv::Point2d>> top = {pathToBirdseye(pr.pixels, cam, fp, bs, o.birdseye_scale),
                                                        pathToBirdseye(pe.pixels, cam, fp, bs, o.birdseye_scale)};
-    result.images.push_back({"birdseye.png", drawPaths(remapView(image, mx, my), top, colours)});
-    result.images.push_back({"birdseye_clearance.png",
-                             colourMap(remapView(riemannian.floorClearanceMap(), mx, my), top, colours)});
+    add("birdseye.png", [&] { return drawPaths(remapView(image, mx, my), top, colours); });
+    add("birdseye_clearance.png",
+        [&] { return colourMap(remapView(riemannian.floorClearanceMap(), mx, my), top, colours); });
   }
-  {
+  if (o.outputs & kViews) {
     const cv::Size ps = o.panorama_size;
     cv::Mat mx, my;
     panoramaMaps(cam, ps, mx, my);
-    result.images.push_back(
-        {"panorama.png", drawPaths(remapView(image, mx, my),
-                                   {pathToPanorama(pr.pixels, cam, ps), pathToPanorama(pe.pixels, cam, ps)}, colours)});
+    add("panorama.png", [&] {
+      return drawPaths(remapView(image, mx, my), {pathToPanorama(pr.pixels, cam, ps), pathToPanorama(pe.pixels, cam, ps)},
+                       colours);
+    });
   }
-  stages["pictures"] = secondsSince(t);
+  if (!result.images.empty()) stages["pictures"] = secondsSince(t);
 
   result.path_riemannian = pathJson(pr);
   result.path_euclidean = pathJson(pe);
