@@ -33,6 +33,8 @@ target_include_directories(catageo
 target_link_libraries(catageo
   PUBLIC opencv_core
   PRIVATE opencv_imgproc opencv_imgcodecs CGAL::CGAL Eigen3::Eigen yaml-cpp pugixml::pugixml)
+# The public headers need C++17 (std::optional): consumers get it from the target.
+target_compile_features(catageo PUBLIC cxx_std_17)
 target_compile_options(catageo PRIVATE
   $<$<CXX_COMPILER_ID:GNU,Clang>:-Wall -Wextra -Wpedantic>)
 set_target_properties(catageo PROPERTIES
@@ -63,6 +65,10 @@ install(FILES
   ${CMAKE_CURRENT_BINARY_DIR}/catageoConfig.cmake
   ${CMAKE_CURRENT_BINARY_DIR}/catageoConfigVersion.cmake
   DESTINATION ${CATAGEO_CMAKE_DIR} COMPONENT development)
+# The build tree is a package too, before anything is installed:
+# find_package(catageo) with catageo_DIR=<build>/libcatageo finds the same
+# config and version files beside targets that point into the build tree.
+export(EXPORT catageoTargets NAMESPACE catageo:: FILE ${CMAKE_CURRENT_BINARY_DIR}/catageoTargets.cmake)
 
 configure_file(${PROJECT_SOURCE_DIR}/cmake/catageo.pc.in
   ${CMAKE_CURRENT_BINARY_DIR}/catageo.pc @ONLY)

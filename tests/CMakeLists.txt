@@ -45,3 +45,12 @@ if(CATAGEO_BUILD_TOOLS)
     $<TARGET_FILE:catageo_cli> ${CMAKE_CURRENT_SOURCE_DIR}/data)
 endif()
 
+# find_package(catageo) against this build tree, from a project of its own
+# (with this build's flags: a sanitizer build's library needs its runtime).
+add_test(NAME build_tree_consumer
+  COMMAND ${CMAKE_CTEST_COMMAND} --build-and-test ${CMAKE_CURRENT_SOURCE_DIR}/consumer
+          ${CMAKE_CURRENT_BINARY_DIR}/consumer --build-generator ${CMAKE_GENERATOR}
+          --build-options -Dcatageo_DIR=${PROJECT_BINARY_DIR}/libcatageo -DCATAGEO_SOURCE_DIR=${PROJECT_SOURCE_DIR}
+                          "-DCMAKE_CXX_FLAGS=${CMAKE_CXX_FLAGS}" "-DCMAKE_EXE_LINKER_FLAGS=${CMAKE_EXE_LINKER_FLAGS}"
+          --test-command ${CMAKE_CTEST_COMMAND} --output-on-failure)
+set_tests_properties(build_tree_consumer PROPERTIES TIMEOUT 600)
