@@ -199,14 +199,18 @@ struct Outcome {
   int code = kOk;
 };
 
-// The frames of a video, read one at a time. A frame FFmpeg cannot decode
+// The frames of a video, read one at a time through OpenCV's FFmpeg
+// backend, or its own MJPEG reader: not every backend of CAP_ANY (GStreamer
+// tried on any file prints a dozen lines and leaks through its plugins;
+// CAP_IMAGES reads a name as a pattern). A frame FFmpeg cannot decode
 // before the end the container declares is reported and skipped (FFmpeg
 // resumes at the next), up to 16 in a row.
 class VideoFrames {
  public:
   VideoFrames(const std::string& path, const UnifiedCamera& cam) : path_(path), camera_(cam) {
-    const QuietStderr quiet;  // the backends' chatter (GStreamer, FFmpeg)
-    video_.open(path);
+    const QuietStderr quiet;  // the backends' own messages
+    for (const int backend : {cv::CAP_FFMPEG, cv::CAP_OPENCV_MJPEG})
+      if (video_.open(path, backend)) break;
     if (!video_.isOpened()) throw DataError(path, "", "neither an image nor a video OpenCV can open");
     const double n = video_.get(cv::CAP_PROP_FRAME_COUNT);
     declared_ = std::isfinite(n) && n > 0 && n < 1e9 ? static_cast<long>(n) : 0;
