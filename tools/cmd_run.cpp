@@ -463,9 +463,15 @@ int run(const RunCommand& o) {
     report.frame(out.entry);
     progress.show(done, expected);
   };
+  // Until a frame has gone through the whole method, frames run here alone:
+  // OpenCV creates some singletons on first use by double-checked locking
+  // without atomics (its MatExpr operations), which threads must not race.
+  bool warm = false;
   auto submit = [&](Frame f) {
-    if (o.threads <= 1) {
-      take(work(ctx, f));
+    if (o.threads <= 1 || !warm) {
+      Outcome out = work(ctx, f);
+      warm = out.error.empty();
+      take(std::move(out));
       return;
     }
     running.push_back(std::async(std::launch::async, [&ctx, f = std::move(f)] { return work(ctx, f); }));
