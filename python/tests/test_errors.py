@@ -53,8 +53,8 @@ def test_invalid_arguments(parabolic):
         catageo.Camera(image_size=(800, 600), xi=-1.0, fx=1.0, fy=1.0)
     with pytest.raises(catageo.InvalidArgument):
         catageo.MetricField.constant([[1.0, 2.0], [2.0, 1.0]])  # not positive definite
-    with pytest.raises(catageo.InvalidArgument):
-        catageo.FloorPlane.of(catageo.Camera(image_size=(10, 10), xi=1.0, fx=5.0, fy=5.0))  # no floor_height
+    with pytest.raises(catageo.DataError, match="floor_height"):  # the calibration lacks a field
+        catageo.FloorPlane.of(catageo.Camera(image_size=(10, 10), xi=1.0, fx=5.0, fy=5.0))
     with pytest.raises(catageo.InvalidArgument, match="outside the mirror"):
         catageo.distance(parabolic, sources=[(399.5, 299.5)])
     with pytest.raises(catageo.InvalidArgument, match="not both"):

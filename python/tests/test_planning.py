@@ -163,10 +163,11 @@ def test_planning_errors_say_why(parabolic, free):
     with pytest.raises(catageo.PlanningError) as e:
         catageo.plan(np.zeros_like(free), parabolic, START, GOAL)
     assert e.value.reason == reasons.empty_free_space
-    halves = free.copy()
-    halves[:, 395:405] = 0
+    moat = free.copy()  # a ring around the start cuts it off (a cut through the middle would not:
+    rows, cols = np.mgrid[:600, :800]  # the robot's footprint there is free)
+    moat[np.abs(np.hypot(cols - START[0], rows - START[1]) - 25) < 4] = 0
     with pytest.raises(catageo.PlanningError) as e:
-        catageo.plan(halves, parabolic, START, GOAL)
+        catageo.plan(moat, parabolic, START, GOAL)
     assert e.value.reason == reasons.not_connected
     snapped = catageo.plan(free, parabolic, START, tuple(box), snap=True)
     assert np.hypot(*np.subtract(snapped.goal, box)) > 1
