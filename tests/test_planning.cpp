@@ -302,3 +302,35 @@ TEST(Backtracking, AShortestPathHugsAnObstacleInItsWay) {
     EXPECT_GT(p.length_rad, sphereAngle(cam, s, g));  // around, so longer than the great circle
   }
 }
+
+TEST(Backtracking, EndsOnTheGoalFromAllAroundOnTheDefaultMesh) {
+  // The default planning mesh is coarse (6 px edges): near the goal the
+  // interpolated F2 has shallow valleys between the seeded ball's
+  // triangles, where a descent used to zigzag until "the distance stopped
+  // decreasing" a few pixels short. Inside the ball the distances are the
+  // straight segment's: every path ends on the goal.
+  // The mask is the free space extracted from the scene's render, where a
+  // robot's plan failed so.
+  const std::string name = "obstacles_outdoor_hyperbolic";
+  const UnifiedCamera cam = readCalibration(kScenes + name + ".yaml");
+  const cv::Mat free = cv::imread(std::string(CATAGEO_TEST_DATA) + "/masks/obstacles_outdoor_hyperbolic_free.png",
+                                  cv::IMREAD_GRAYSCALE);
+  ASSERT_FALSE(free.empty());
+  const PathPlanner planner(free, cam);
+  EXPECT_NO_THROW(planner.plan(pixelOf(cam, scenePoint(name, "start")), pixelOf(cam, scenePoint(name, "goal"))));
+  int planned = 0;
+  for (const cv::Point2d goal : {pixelOf(cam, scenePoint(name, "goal")), pixelOf(cam, scenePoint(name, "start"))})
+    for (int k = 0; k < 24; ++k)
+      for (const double r : {12.0, 40.0, 90.0}) {
+        const cv::Point2d s = goal + r * cv::Point2d(std::cos(k * CV_PI / 12), std::sin(k * CV_PI / 12));
+        if (s.x < 1 || s.y < 1 || s.x > free.cols - 2 || s.y > free.rows - 2) continue;
+        cv::Mat ring(free.size(), CV_8U, cv::Scalar(0));
+        cv::circle(ring, cv::Point(cvRound(s.x), cvRound(s.y)), 3, cv::Scalar(255), -1);
+        if (cv::countNonZero(ring & free) < cv::countNonZero(ring)) continue;  // next to an obstacle
+        PlannedPath p;
+        ASSERT_NO_THROW(p = planner.plan(s, goal)) << "from " << s << " to " << goal;
+        EXPECT_LT(cv::norm(p.pixels.back() - goal), 1e-9) << "from " << s;
+        ++planned;
+      }
+  EXPECT_GT(planned, 80);
+}

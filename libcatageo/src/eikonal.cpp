@@ -656,13 +656,19 @@ std::vector<cv::Point2d> FastMarching::backtrack(const cv::Point2d& start,
     return true;
   };
   // Vertex and boundary sources end the path when it reaches their
-  // triangles; a point source when the path is within 2 px of it or in its
-  // triangle, whose vertices carry exact local distances: the rest is the
-  // straight segment.
+  // triangles; a point source when the path is within 2 px of it, in its
+  // triangle, or in a triangle of its seeded ball: those vertices carry the
+  // exact local distance (the straight segment's length), so the rest is the
+  // straight segment. On a coarse mesh the interpolated distance inside the
+  // ball can have a shallow valley the descent would zigzag in.
+  std::vector<uint8_t> ball(d.dist.size(), 0);
+  for (const auto& [v, d0] : d.source_vertices)
+    if (!d.is_vertex_source[v]) ball[v] = 1;
   auto touchesSource = [&](int tri) {
     return d.is_vertex_source[T[tri][0]] || d.is_vertex_source[T[tri][1]] || d.is_vertex_source[T[tri][2]];
   };
   auto nearPointSource = [&](const cv::Point2d& p, int tri = -1) {
+    if (tri >= 0 && ball[T[tri][0]] && ball[T[tri][1]] && ball[T[tri][2]]) return true;
     for (size_t i = 0; i < d.source_points.size(); ++i) {
       const cv::Point2d& s = d.source_points[i];
       if (tri >= 0 && tri == d.source_triangles[i]) return true;
