@@ -40,6 +40,7 @@ class MirrorType(enum.Enum):
     parabolic = 1
     hyperbolic = 2
     elliptic = 3
+    none = 4
 
 class MirrorGeometry:
     type: MirrorType
@@ -82,6 +83,9 @@ class CameraParameters:
         blind_radius: float = 0.0,
         rim_radius: float = 0.0,
         floor_height: float = 0.0,
+        forward_angle: float = 0.0,
+        body_mask: ArrayLike | None = None,
+        body_mask_file: str = "",
     ) -> None: ...
 
 class FloorPlane:
@@ -131,6 +135,8 @@ class Camera:
     def footprint_mask(self) -> NDArray[np.uint8]: ...
     @property
     def has_body_mask(self) -> bool: ...
+    def footprint_core_radius(self) -> float: ...
+    def robot_footprint(self) -> NDArray[np.uint8]: ...
     def floor_points(self, uv: ArrayLike, floor: FloorPlane | None = None, jacobian: bool = False) -> Any: ...
 
 UnifiedCamera = Camera
@@ -146,6 +152,7 @@ class RobotFrame:
 
 def pixel_to_robot(camera: Camera, floor: FloorPlane, uv: ArrayLike) -> Any: ...
 def robot_to_pixel(camera: Camera, floor: FloorPlane, xy: ArrayLike) -> Any: ...
+def robot_pixel(camera: Camera, floor: FloorPlane | None = None) -> _Point: ...
 def floor_point(camera: Camera, floor: FloorPlane, uv: ArrayLike, jacobian: bool = False) -> Any: ...
 
 # --- calibration.hpp ---------------------------------------------------------

@@ -10,7 +10,10 @@
 
 #include <cmath>
 #include <limits>
+#include <optional>
 #include <sstream>
+#include <string>
+#include <utility>
 
 namespace catageo::python {
 
@@ -51,6 +54,10 @@ py::object floorPoints(const UnifiedCamera& camera, const FloorPlane& floor, Arr
   }, jacobian);
 }
 
+// A body mask argument: a copy of the array (the parameters own it), empty
+// for None.
+cv::Mat bodyMaskArg(ArrayLike mask) { return optionalMatArg(mask, "body_mask", maskSpec()).mat.clone(); }
+
 std::string describe(const CameraParameters& p) {
   std::ostringstream s;
   s << "image_size=(" << p.image_size.width << ", " << p.image_size.height << "), xi=" << p.xi << ", fx=" << p.fx
@@ -69,7 +76,8 @@ void bindCamera(py::module_& m) {
       .value("planar", MirrorType::Planar)
       .value("parabolic", MirrorType::Parabolic)
       .value("hyperbolic", MirrorType::Hyperbolic)
-      .value("elliptic", MirrorType::Elliptic);
+      .value("elliptic", MirrorType::Elliptic)
+      .value("none", MirrorType::None, "xi > 1, which no central mirror gives: the model describes a lens");
 
   py::class_<MirrorGeometry>(m, "MirrorGeometry",
                              "A conic mirror: focal_distance d (between the two foci; unused for a parabola)\n"
@@ -104,7 +112,8 @@ void bindCamera(py::module_& m) {
   py::class_<CameraParameters>(m, "CameraParameters",
                                "All parameters of a unified-model camera and its image domain (see Camera).")
       .def(py::init([](cv::Size size, double xi, double fx, double fy, double cx, double cy, double skew,
-                       cv::Vec4d distortion, double blind, double rim, double floor_height) {
+                       cv::Vec4d distortion, double blind, double rim, double floor_height, double forward_angle,
+                       ArrayLike body_mask, std::string body_mask_file) {
              CameraParameters p;
              p.image_size = size;
              p.xi = xi;
@@ -117,12 +126,16 @@ void bindCamera(py::module_& m) {
              p.blind_radius = blind;
              p.rim_radius = rim;
              p.floor_height = floor_height;
+             p.forward_angle = forward_angle;
+             p.body_mask = bodyMaskArg(body_mask);
+             p.body_mask_file = std::move(body_mask_file);
              return p;
            }),
            py::arg("image_size") = cv::Size(), py::arg("xi") = 0.0, py::arg("fx") = 1.0, py::arg("fy") = 1.0,
            py::arg("cx") = 0.0, py::arg("cy") = 0.0, py::arg("skew") = 0.0,
            py::arg("distortion") = cv::Vec4d(0, 0, 0, 0), py::arg("blind_radius") = 0.0,
-           py::arg("rim_radius") = 0.0, py::arg("floor_height") = 0.0)
+           py::arg("rim_radius") = 0.0, py::arg("floor_height") = 0.0, py::arg("forward_angle") = 0.0,
+           py::arg("body_mask") = py::none(), py::arg("body_mask_file") = "")
       .def_readwrite("image_size", &CameraParameters::image_size, "(width, height) [px]")
       .def_readwrite("xi", &CameraParameters::xi, "mirror parameter, >= 0")
       .def_readwrite("fx", &CameraParameters::fx, "generalised focal length [px]")
@@ -144,7 +157,7 @@ void bindCamera(py::module_& m) {
             if (p.body_mask.empty()) return py::none();
             return arrayFromMat(p.body_mask.clone());
           },
-          [](CameraParameters& p, ArrayLike mask) { p.body_mask = optionalMatArg(mask, "body_mask", maskSpec()).mat.clone(); },
+          [](CameraParameters& p, ArrayLike mask) { p.body_mask = bodyMaskArg(mask); },
           "the robot's own body in the image (H x W uint8, non-zero = body; a copy), or None")
       .def_readwrite("body_mask_file", &CameraParameters::body_mask_file,
                      "where body_mask was read from, as the calibration file wrote it")
@@ -193,7 +206,8 @@ void bindCamera(py::module_& m) {
       .def_property_readonly("camera_matrix", &UnifiedCamera::cameraMatrix, "K, 3 x 3.")
       .def_property_readonly("has_distortion", &UnifiedCamera::hasDistortion, "Any non-zero distortion term.")
       .def_property_readonly("mirror_type", &UnifiedCamera::mirrorType,
-                             "The mirror family implied by xi: 0 planar, 1 parabolic, otherwise hyperbolic.")
+                             "The mirror family implied by xi: 0 planar, 1 parabolic, between them hyperbolic, above\n"
+                             "1 none (no central mirror has such an xi).")
       .def_property_readonly("effective_rim_radius", &UnifiedCamera::effectiveRimRadius,
                              "Rim radius, or that of the largest circle about the principal point inside\n"
                              "the image when the calibration gives none [px].")
@@ -237,6 +251,16 @@ void bindCamera(py::module_& m) {
           "footprint_mask", [](const UnifiedCamera& c) { return arrayFromMat(c.footprintMask()); },
           "The robot's footprint in the image: the blind spot and the body mask (H x W uint8, 255).")
       .def_property_readonly("has_body_mask", &UnifiedCamera::hasBodyMask, "The calibration has a body mask.")
+      .def(
+          "footprint_core_radius",
+          [](const UnifiedCamera& c) { return released([&] { return c.footprintCoreRadius(); }); },
+          "The radius [px] about the principal point out to which the footprint covers at least a\n"
+          "quarter of each circle: the robot's chassis, not the struts or cables that run on to the\n"
+          "rim. The blind radius without a body mask.")
+      .def(
+          "robot_footprint", [](const UnifiedCamera& c) { return arrayFromMat(released([&] { return c.robotFootprint(); })); },
+          "The robot's own place on the floor as planning sees it (free: plans may start there):\n"
+          "the blind spot and the body mask within footprint_core_radius() (H x W uint8, 255).")
       .def(
           "floor_points",
           [](const UnifiedCamera& c, ArrayLike uv, const std::optional<FloorPlane>& floor, bool jacobian) {
@@ -324,6 +348,17 @@ void bindCamera(py::module_& m) {
       py::arg("camera"), py::arg("floor"), py::arg("xy"),
       "The pixels where floor points (x, y) of the robot frame [m] are seen; NaN where the camera\n"
       "does not see them.");
+
+  m.def(
+      "robot_pixel",
+      [](const UnifiedCamera& camera, const std::optional<FloorPlane>& floor) {
+        return robotPixel(camera, floor ? *floor : FloorPlane{});
+      },
+      py::arg("camera"), py::arg("floor") = py::none(),
+      "The pixel (x, y) of the robot itself: where the floor point below the viewpoint (the robot\n"
+      "frame's origin) is seen, inside the blind spot; the principal point for the default floor\n"
+      "z = h (only the floor's normal matters, so a camera without floor_height has one too).\n"
+      "Plans start there to start from the robot.");
 
   m.def("floor_point", &floorPoints, py::arg("camera"), py::arg("floor"), py::arg("uv"), py::arg("jacobian") = false,
         "The floor points X = h s / (n . s) seen at pixels uv (one (u, v) or N x 2), NaN where not\n"

@@ -227,3 +227,63 @@ def test_a_body_mask_is_part_of_the_footprint():
     blind = np.hypot(xx - 399.5, yy - 299.5) <= 62.0 - 0.5
     assert (foot[blind] == 255).all() and (foot[body != 0] == 255).all()
     assert not foot[(~blind) & (body == 0) & (np.hypot(xx - 399.5, yy - 299.5) > 63)].any()
+
+
+def test_the_mirror_type_follows_xi():
+    assert catageo.Camera(**CAMERAS["parabolic"]).mirror_type == catageo.MirrorType.parabolic
+    assert catageo.Camera(**CAMERAS["hyperbolic"]).mirror_type == catageo.MirrorType.hyperbolic
+    assert catageo.Camera(**CAMERAS["distorted"]).mirror_type == catageo.MirrorType.none  # xi > 1: a lens
+
+
+def test_the_parameters_take_the_robot_fields_as_keywords():
+    body = np.zeros((600, 800), np.uint8)
+    body[0:10, 0:10] = 1
+    p = catageo.CameraParameters(image_size=(800, 600), xi=1.0, fx=250.0, fy=250.0, cx=399.5, cy=299.5,
+                                 forward_angle=-45.0, body_mask=body, body_mask_file="body.png")
+    assert (p.forward_angle, p.body_mask_file) == (-45.0, "body.png")
+    np.testing.assert_array_equal(p.body_mask, body)
+    body[:] = 0  # the parameters hold a copy
+    assert p.body_mask[0, 0] == 1
+    with pytest.raises(catageo.InvalidArgument, match="body_mask"):
+        catageo.CameraParameters(body_mask=np.zeros((6, 8), np.float64))
+    assert catageo.CameraParameters(body_mask=None).body_mask is None
+
+
+def disc(radius, cx=399.5, cy=299.5, size=(800, 600)):
+    yy, xx = np.mgrid[0:size[1], 0:size[0]]
+    return np.hypot(xx - cx, yy - cy) <= radius
+
+
+def test_the_robots_footprint_is_its_chassis_not_its_struts():
+    p = catageo.CameraParameters(**CAMERAS["parabolic"])  # blind spot 62 px
+    cam = catageo.Camera(p)
+    assert cam.footprint_core_radius() == 62.0  # no body: the blind spot
+    np.testing.assert_array_equal(cam.robot_footprint(), cam.footprint_mask())
+    # A chassis of 90 px seen around the blind spot, and a strut 6 px wide running to the rim.
+    body = disc(90.0).astype(np.uint8) * 255
+    body[297:303, 400:700] = 255
+    p.body_mask = body
+    cam = catageo.Camera(p)
+    # Every circle out to 90 px is covered whole; beyond it the strut covers 6 px of 2 pi r.
+    assert cam.footprint_core_radius() == pytest.approx(90.0, abs=1.0)
+    foot = cam.robot_footprint()
+    assert foot.dtype == np.uint8 and foot.shape == (600, 800)
+    r = cam.footprint_core_radius()
+    np.testing.assert_array_equal(foot != 0, (body != 0) & disc(r + 1.0))  # the blind spot is inside the chassis
+    assert (foot[disc(88.0)] == 255).all()
+    assert not foot[~disc(r + 1.0)].any()  # the strut beyond the chassis is not the robot
+    assert cam.footprint_mask()[299, 650] == 255  # though it is part of the footprint
+
+
+def test_the_robot_pixel_is_where_the_floor_below_the_viewpoint_is_seen():
+    cam = catageo.Camera(**CAMERAS["hyperbolic"])
+    assert catageo.robot_pixel(cam) == (399.5, 299.5)  # floor z = h: the principal point
+    assert catageo.robot_pixel(cam, catageo.FloorPlane.of(cam)) == (399.5, 299.5)
+    # A tilted floor: its foot h n projects to the pixel of the normal's ray.
+    n = np.array([0.05, -0.03, 1.0])
+    n /= np.linalg.norm(n)
+    floor = catageo.FloorPlane(normal=tuple(n), height=0.7)
+    u = catageo.robot_pixel(cam, floor)
+    np.testing.assert_allclose(u, closed_form_project(cam.parameters, n[None])[0], atol=1e-9)
+    np.testing.assert_allclose(catageo.robot_to_pixel(cam, floor, (0.0, 0.0)), u, atol=1e-9)
+    np.testing.assert_allclose(catageo.pixel_to_robot(cam, floor, u), (0.0, 0.0), atol=1e-9)
