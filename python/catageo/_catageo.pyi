@@ -443,6 +443,7 @@ class FreeSpaceOptions:
     median_size: int
     competing_front: int
     margin: int
+    working_scale: float
     hybrid_lambda: float
     seed_margin: float
     threshold: float
@@ -523,6 +524,7 @@ class PlanningErrorReason(enum.Enum):
     goal_not_free = 2
     not_connected = 3
     path_failed = 4
+    beyond_horizon = 5
 
 class PlanningError(Error):
     Reason: ClassVar[type[PlanningErrorReason]]
@@ -530,8 +532,11 @@ class PlanningError(Error):
 
 class PlanningOptions:
     metric: PathMetric
+    saturation_m: float
     saturation: float
     min_speed: float
+    max_speed: float
+    step_m: float
     mesh: CdtOptions
     snap: bool
     floor_radius: float
@@ -575,6 +580,18 @@ class Path:
     def speed(self) -> _Floats: ...
     @property
     def saturation(self) -> float: ...
+    @property
+    def saturation_m(self) -> float: ...
+    @property
+    def path_m(self) -> _Floats: ...
+    @property
+    def poses(self) -> _Floats: ...
+    @property
+    def s_m(self) -> _Floats: ...
+    @property
+    def clearance_along_m(self) -> _Floats: ...
+    @property
+    def velocity_mps(self) -> _Floats: ...
     @property
     def seconds(self) -> float: ...
     def __len__(self) -> int: ...

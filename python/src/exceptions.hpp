@@ -23,6 +23,9 @@ PyObject* newErrorType(py::module_& m, const char* name, std::initializer_list<P
 /// catageo.Error, the base of them all (after bindError).
 PyObject* errorType();
 
+/// catageo.PlanningError (after bindPlanning).
+PyObject* planningErrorType();
+
 /// Raises `type`(e.what()) with these attributes set on the instance.
 void raise(PyObject* type, const std::exception& e,
            std::initializer_list<std::pair<const char*, py::object>> attributes = {});

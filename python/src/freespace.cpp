@@ -73,12 +73,16 @@ void bindFreeSpace(py::module_& m) {
       .def_readwrite("non_floor_appearance", &FreeSpaceOptions::non_floor_appearance,
                      "the non-floor front's share of appearance_weight (0)")
       .def_readwrite("competing_limit", &FreeSpaceOptions::competing_limit,
-                     "with the competing front, the floor front also stops here (Dc units) (0.4)")
+                     "with the competing front, the floor front also stops here (Dc units): what costs more to\n"
+                     "reach is not free, even where no non-floor front got first (0.3)")
       .def_readwrite("median_size", &FreeSpaceOptions::median_size,
                      "median filter before the edges [px, odd]; 0 or 1 = none (5)")
       .def_readwrite("competing_front", &FreeSpaceOptions::competing_front,
                      "a non-floor front from above the horizon: 1 on, 0 off, -1 automatic (-1)")
       .def_readwrite("margin", &FreeSpaceOptions::margin, "free space ends this far inside the boundary [px] (1)")
+      .def_readwrite("working_scale", &FreeSpaceOptions::working_scale,
+                     "the fronts run on the image scaled by this, in (0, 1], distances interpolated back to\n"
+                     "full resolution for the outline; 0 = automatic: the mirror's radius at about 160 px (0)")
       .def_readwrite("hybrid_lambda", &FreeSpaceOptions::hybrid_lambda,
                      "> 0: the hybrid metric Gs + lambda T instead of Gc (0)")
       .def_readwrite("seed_margin", &FreeSpaceOptions::seed_margin, "seed ring radius beyond the blind spot [px] (4)")
@@ -92,10 +96,11 @@ void bindFreeSpace(py::module_& m) {
                      "simplification of the outlines [px], <= 1 (0.5)")
       .def("__repr__", [](const FreeSpaceOptions& o) {
         std::ostringstream s;
-        s << "FreeSpaceOptions(hybrid_lambda=" << o.hybrid_lambda << ", seed_margin=" << o.seed_margin
+        s << "FreeSpaceOptions(colour_metric=" << toString(o.colour_metric) << ", hybrid_lambda=" << o.hybrid_lambda << ", seed_margin=" << o.seed_margin
           << ", threshold=" << o.threshold << ", max_distance=" << o.max_distance
           << ", morphology_radius=" << o.morphology_radius << ", min_hole_area=" << o.min_hole_area
-          << ", polygon_tolerance=" << o.polygon_tolerance << ")";
+          << ", polygon_tolerance=" << o.polygon_tolerance << ", margin=" << o.margin
+          << ", working_scale=" << o.working_scale << ")";
         return s.str();
       });
 

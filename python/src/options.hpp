@@ -5,6 +5,7 @@
 
 #include <catageo/mesh.hpp>
 #include <catageo/metric.hpp>
+#include <catageo/planning.hpp>
 
 #include <optional>
 
@@ -21,6 +22,20 @@ struct CdtOptionsPy {
   CdtOptions get() const {
     CdtOptions o = options;
     o.size_metric = size_metric ? &*size_metric : nullptr;
+    return o;
+  }
+};
+
+/// catageo.PlanningOptions: PlanningOptions with its mesh options as a
+/// catageo.CdtOptions (which holds the size metric).
+struct PlanningOptionsPy {
+  PlanningOptionsPy() { mesh.options = options.mesh; }
+  PlanningOptions options;  ///< options.mesh is unused: see get()
+  CdtOptionsPy mesh;
+  /// Valid while this object lives and is not moved (the mesh's size metric).
+  PlanningOptions get() const {
+    PlanningOptions o = options;
+    o.mesh = mesh.get();
     return o;
   }
 };

@@ -20,20 +20,6 @@ namespace {
 
 PyObject* g_planning_error = nullptr;
 
-// catageo.PlanningOptions: PlanningOptions with its mesh options as a
-// catageo.CdtOptions (which holds the size metric).
-struct PlanningOptionsPy {
-  PlanningOptionsPy() { mesh.options = options.mesh; }
-  PlanningOptions options;  ///< options.mesh is unused: see get()
-  CdtOptionsPy mesh;
-  /// Valid while this object lives (the mesh's size metric).
-  PlanningOptions get() const {
-    PlanningOptions o = options;
-    o.mesh = mesh.get();
-    return o;
-  }
-};
-
 PathMetric metricArg(const py::handle& metric) {
   if (py::isinstance<py::str>(metric)) {
     const std::string name = metric.cast<std::string>();
@@ -87,11 +73,15 @@ const char* const kPlanDoc =
     "or bool, non-zero = free, the calibration's size), by Riemannian Fast Marching Square.\n"
     "metric: 'riemannian' (the floor metric when the camera has floor_height, else the sphere\n"
     "metric), 'sphere', 'floor', 'euclidean' or a PathMetric; it overrides options.metric unless\n"
-    "None. Other options as a PlanningOptions or its fields' keywords (saturation=,\n"
-    "min_speed=, snap=, mesh=CdtOptions(...), floor_radius=, backtrack=). Returns a Path.\n"
+    "None. Other options as a PlanningOptions or its fields' keywords (saturation_m=,\n"
+    "saturation=, min_speed=, max_speed=, step_m=, snap=, mesh=CdtOptions(...), floor_radius=,\n"
+    "backtrack=). The robot's footprint is free: a plan may start at robot_pixel(camera).\n"
+    "Returns a Path.\n"
     "Raises PlanningError (see its reason) when there is no path. Releases the GIL.";
 
 }  // namespace
+
+PyObject* planningErrorType() { return g_planning_error; }
 
 void bindPlanning(py::module_& m) {
   py::enum_<PathMetric>(m, "PathMetric", "The metric the planner measures clearance and path cost in.")
@@ -104,11 +94,13 @@ void bindPlanning(py::module_& m) {
   auto reason = py::enum_<PlanningError::Reason>(m, "PlanningErrorReason", "Why planning failed.")
                     .value("empty_free_space", PlanningError::Reason::EmptyFreeSpace, "nothing to plan in")
                     .value("start_not_free", PlanningError::Reason::StartNotFree,
-                           "the start is outside the image, mirror or free space, or in the blind spot")
+                           "the start is outside the image, mirror or free space (the robot's footprint is free)")
                     .value("goal_not_free", PlanningError::Reason::GoalNotFree, "the same for the goal")
                     .value("not_connected", PlanningError::Reason::NotConnected,
                            "start and goal lie in different parts of the free space")
-                    .value("path_failed", PlanningError::Reason::PathFailed, "backtracking did not reach the goal");
+                    .value("path_failed", PlanningError::Reason::PathFailed, "backtracking did not reach the goal")
+                    .value("beyond_horizon", PlanningError::Reason::BeyondHorizon,
+                           "a start or goal beyond the floor's horizon: the floor metric is undefined there");
   g_planning_error = newErrorType(m, "PlanningError", {errorType()},
                                     "No path: attribute reason, a PlanningErrorReason (also PlanningError.Reason).");
   py::reinterpret_borrow<py::object>(g_planning_error).attr("Reason") = reason;
@@ -131,12 +123,28 @@ void bindPlanning(py::module_& m) {
           [](PlanningOptionsPy& o, py::handle v) { o.options.metric = metricArg(v); },
           "PathMetric (or 'riemannian', 'sphere', 'floor', 'euclidean'); riemannian by default")
       .def_property(
+          "saturation_m", [](const PlanningOptionsPy& o) { return o.options.saturation_m; },
+          [](PlanningOptionsPy& o, double v) { o.options.saturation_m = v; },
+          "F1_sat in metres on the floor, used by the floor metric (the riemannian planner of a camera\n"
+          "with floor_height): beyond this clearance the robot stops caring about obstacles; 0 =\n"
+          "`saturation` (1)")
+      .def_property(
           "saturation", [](const PlanningOptionsPy& o) { return o.options.saturation; },
           [](PlanningOptionsPy& o, double v) { o.options.saturation = v; },
-          "F1_sat in the metric's units; 0 = the largest F1 (0)")
+          "F1_sat in the metric's units where saturation_m does not apply; 0 = the largest F1 (0)")
       .def_property(
           "min_speed", [](const PlanningOptionsPy& o) { return o.options.min_speed; },
-          [](PlanningOptionsPy& o, double v) { o.options.min_speed = v; }, "w_min, the floor of the speed, in (0, 1] (0.05)")
+          [](PlanningOptionsPy& o, double v) { o.options.min_speed = v; },
+          "w_min, the floor of the speed W, in (0, 1]: narrow passages are crawled through at this\n"
+          "share of max_speed (0.05)")
+      .def_property(
+          "max_speed", [](const PlanningOptionsPy& o) { return o.options.max_speed; },
+          [](PlanningOptionsPy& o, double v) { o.options.max_speed = v; },
+          "the robot's top speed [m/s]: the velocity profile is max_speed * W (1)")
+      .def_property(
+          "step_m", [](const PlanningOptionsPy& o) { return o.options.step_m; },
+          [](PlanningOptionsPy& o, double v) { o.options.step_m = v; },
+          "spacing of the resampled path for controllers (path_m, poses) [m] (0.05)")
       .def_readwrite("mesh", &PlanningOptionsPy::mesh,
                      "CdtOptions of the free space's mesh when the planner makes it (max_edge 6, lattice seeds)")
       .def_property(
@@ -154,8 +162,9 @@ void bindPlanning(py::module_& m) {
       .def("__repr__", [](const PlanningOptionsPy& p) {
         const PlanningOptions& o = p.options;
         std::ostringstream s;
-        s << "PlanningOptions(metric=" << toString(o.metric) << ", saturation=" << o.saturation
-          << ", min_speed=" << o.min_speed << ", snap=" << (o.snap ? "True" : "False")
+        s << "PlanningOptions(metric=" << toString(o.metric) << ", saturation_m=" << o.saturation_m
+          << ", saturation=" << o.saturation << ", min_speed=" << o.min_speed << ", max_speed=" << o.max_speed
+          << ", step_m=" << o.step_m << ", snap=" << (o.snap ? "True" : "False")
           << ", floor_radius=" << o.floor_radius << ", mesh.max_edge=" << p.mesh.options.max_edge << ")";
         return s.str();
       });
@@ -183,7 +192,18 @@ void bindPlanning(py::module_& m) {
       .def_readonly("min_clearance_m", &PlannedPath::min_clearance_m, "[m], NaN without floor_height")
       .def_readonly("mean_clearance_m", &PlannedPath::mean_clearance_m, "[m], NaN without floor_height")
       .def_property_readonly("speed", pathField(&PlannedPath::speed, 0), "(N,) safe velocity profile W in [min_speed, 1]")
-      .def_readonly("saturation", &PlannedPath::saturation, "F1_sat used")
+      .def_readonly("saturation", &PlannedPath::saturation, "F1_sat used, in the metric's units")
+      .def_readonly("saturation_m", &PlannedPath::saturation_m, "F1_sat [m] when saturation_m applied, else NaN")
+      .def_property_readonly("path_m", pathField(&PlannedPath::path_m, 2),
+                             "M x 2 for a controller: the path resampled every step_m metres in the robot frame\n"
+                             "(x forward, y left) [m], start to goal; 0 x 2 without floor_height")
+      .def_property_readonly("poses", pathField(&PlannedPath::poses, 3),
+                             "M x 3 (x, y, yaw) along path_m: yaw [rad] the heading, counter-clockwise from x")
+      .def_property_readonly("s_m", pathField(&PlannedPath::s_m, 0), "(M,) distance along path_m [m]")
+      .def_property_readonly("clearance_along_m", pathField(&PlannedPath::clearance_along_m, 0),
+                             "(M,) floor clearance at the points of path_m [m]")
+      .def_property_readonly("velocity_mps", pathField(&PlannedPath::velocity_mps, 0),
+                             "(M,) the safe speed at the points of path_m [m/s]: max_speed * W")
       .def_readonly("seconds", &PlannedPath::seconds, "F2, backtracking and evaluation")
       .def("__len__", [](const PlannedPath& p) { return p.pixels.size(); }, "The number of points.")
       .def("__repr__", [](const PlannedPath& p) {

@@ -120,3 +120,56 @@ def test_without_a_valley_the_threshold_is_otsus_split():
     assert choice.threshold == pytest.approx(1.5, abs=0.05)  # Otsu halves a uniform distribution
     assert 0.7 < choice.confidence < 0.8  # 3/4 of its variance lies between the halves
     assert catageo.automatic_threshold(D, 3.0) == choice.threshold
+
+
+def test_the_options_defaults_are_the_documented_ones():
+    # The defaults catageo/freespace.hpp documents.
+    o = catageo.FreeSpaceOptions()
+    assert o.colour_metric == catageo.ColourMetric.quasi_invariant
+    assert (o.intensity_weight, o.appearance_weight, o.appearance_scale, o.texture_damping) == (0.3, -1.0, 2.0, 0.1)
+    assert (o.non_floor_likelihood, o.non_floor_appearance, o.competing_limit) == (0.05, 0.0, 0.3)
+    assert (o.median_size, o.competing_front, o.margin, o.working_scale) == (5, -1, 1, 0.0)
+    assert (o.seed_margin, o.threshold, o.max_distance, o.morphology_radius) == (4.0, 0.0, 3.0, 2)
+    assert (o.min_hole_area, o.polygon_tolerance, o.hybrid_lambda) == (30.0, 0.5, 0.0)
+    o = catageo.FreeSpaceOptions(working_scale=0.5, non_floor_likelihood=0.1, non_floor_appearance=0.5,
+                                 competing_limit=0.2, margin=2)
+    assert (o.working_scale, o.non_floor_likelihood, o.non_floor_appearance, o.competing_limit, o.margin) == (
+        0.5, 0.1, 0.5, 0.2, 2)
+    assert "working_scale=0.5" in repr(o) and "margin=2" in repr(o)
+
+
+def test_the_working_scale_keeps_the_free_space_of_the_label(parabolic, hall_image, hall_label, reference):
+    domain = parabolic.domain_mask()
+    full = catageo.free_space(hall_image, parabolic, working_scale=1.0)  # the fronts at full resolution
+    assert iou(full.mask, hall_label, domain) >= 0.95 and iou(reference.mask, hall_label, domain) >= 0.95
+    # The outline is at full resolution either way; the two agree but for a pixel or two along it.
+    assert iou(full.mask, reference.mask, domain) > 0.97
+    for bad in (1.5, -0.1, float("nan")):
+        with pytest.raises(catageo.InvalidArgument, match="working_scale"):
+            catageo.free_space(hall_image, parabolic, working_scale=bad)
+
+
+def test_the_margin_keeps_free_space_inside_the_boundary(parabolic, hall_image, hall_label):
+    none = catageo.free_space(hall_image, parabolic, margin=0).mask != 0
+    wide = catageo.free_space(hall_image, parabolic, margin=4).mask != 0
+    assert (wide & ~none).sum() == 0 and wide.sum() < none.sum()
+    # Precision is safety: with the wider margin a smaller share of the free pixels lies on an obstacle.
+    label = hall_label != 0
+    assert (wide & ~label).sum() / wide.sum() <= (none & ~label).sum() / none.sum()
+
+
+def test_the_paper_metric_chooses_a_threshold(parabolic, hall_image, hall_label):
+    fs = catageo.free_space(hall_image, parabolic, colour_metric=catageo.ColourMetric.paper)
+    # Without the competing front the threshold is chosen from the histogram, and says how.
+    assert fs.threshold_method in (catageo.ThresholdMethod.valley, catageo.ThresholdMethod.otsu)
+    assert 0 <= fs.confidence <= 1 and all(isinstance(w, str) for w in fs.warnings)
+    assert (fs.threshold_method == catageo.ThresholdMethod.otsu) == any("Otsu" in w for w in fs.warnings)
+    assert fs.floor_likelihood is None and fs.non_floor_distance is None  # both cues off with the paper's metric
+    assert iou(fs.mask, hall_label, parabolic.domain_mask()) >= 0.9
+
+
+def test_a_tighter_competing_limit_frees_less(parabolic, hall_image, reference):
+    tight = catageo.free_space(hall_image, parabolic, competing_limit=0.02)
+    assert np.count_nonzero(tight.mask) < np.count_nonzero(reference.mask)
+    assert (tight.mask != 0).sum() - ((tight.mask != 0) & (reference.mask != 0)).sum() <= 0.01 * (
+        tight.mask != 0).sum()

@@ -215,3 +215,109 @@ def test_the_exact_clearance_of_a_corridor_is_the_distance_to_its_sides():
     c = space.clearance_at(np.column_stack([x, np.full(9, 300.0)]), "euclidean")
     # The free pixels' centres run from 480 to 579: the sides are within a pixel of them.
     np.testing.assert_allclose(c, np.minimum(x - 479.5, 579.5 - x), atol=1.0)
+
+
+def distance_to_polyline(points, polyline):
+    """Distance from each point to the nearest segment of a polyline."""
+    a, b = polyline[:-1], polyline[1:]
+    ab = b - a
+    t = np.einsum("psk,sk->ps", points[:, None, :] - a[None], ab) / np.maximum(np.sum(ab * ab, axis=1), 1e-300)
+    q = a[None] + np.clip(t, 0, 1)[..., None] * ab[None]
+    return np.linalg.norm(points[:, None, :] - q, axis=2).min(axis=1)
+
+
+def test_the_controllers_path_is_the_path_in_the_robot_frame(parabolic, hall_label, path):
+    floor = catageo.FloorPlane.of(parabolic)
+    robot = catageo.pixel_to_robot(parabolic, floor, path.pixels)  # the path's own points, x forward, y left
+    np.testing.assert_allclose(robot, np.column_stack([-path.floor[:, 1], -path.floor[:, 0]]), atol=1e-12)
+    m = path.path_m
+    assert m.shape == (len(path.s_m), 2) and not m.flags.writeable
+    np.testing.assert_allclose(m[0], robot[0], atol=1e-9)
+    np.testing.assert_allclose(m[-1], robot[-1], atol=1e-9)
+    assert distance_to_polyline(m, robot).max() < 1e-9  # resampled on the path itself
+    # Every step_m (0.05 m) along it, to its floor length.
+    s = path.s_m
+    length = np.linalg.norm(np.diff(robot, axis=0), axis=1).sum()
+    assert s[0] == 0 and s[-1] == pytest.approx(length, rel=1e-12)
+    assert length == pytest.approx(path.length_m, rel=1e-6)
+    np.testing.assert_allclose(np.diff(s)[:-1], 0.05, atol=1e-12)
+    assert 0 < s[-1] - s[-2] <= 0.05 + 1e-12
+    # The chords of the resampled path are its length, less what bends cut off.
+    chords = np.concatenate([[0], np.cumsum(np.linalg.norm(np.diff(m, axis=0), axis=1))])
+    assert (chords <= s + 1e-9).all() and (s - chords).max() < 0.01
+    # Round trip through the image: the pixels of path_m lie on the path's pixels.
+    uv = catageo.robot_to_pixel(parabolic, floor, m)
+    np.testing.assert_allclose(catageo.pixel_to_robot(parabolic, floor, uv), m, atol=1e-9)
+    assert distance_to_polyline(uv, path.pixels).max() < 0.05
+    # Poses: the points and the heading toward the next one (the last keeps the last heading).
+    poses = path.poses
+    np.testing.assert_array_equal(poses[:, :2], m)
+    d = np.diff(m, axis=0)
+    heading = np.arctan2(d[:, 1], d[:, 0])
+    np.testing.assert_allclose(poses[:-1, 2], heading, atol=1e-12)
+    assert poses[-1, 2] == pytest.approx(heading[-1], abs=1e-12)
+    # The clearance along it is the distance to the ray-traced label's outline.
+    exact, pixel = label_clearance(parabolic, hall_label, np.column_stack([-m[:, 1], -m[:, 0]]))
+    assert (np.abs(path.clearance_along_m - exact) <= 1.5 * pixel).all()
+    # The speed: W = clamp(F1 / saturation_m, min_speed, 1) times max_speed (1 m/s by default).
+    assert path.saturation_m == 1.0 and path.saturation == 1.0
+    v = path.velocity_mps
+    np.testing.assert_allclose(v, np.clip(path.clearance_along_m / 1.0, 0.05, 1.0), atol=1e-12)
+    assert ((v >= 0.05) & (v <= 1.0)).all()
+
+
+def test_speed_saturation_and_step_are_in_metres(parabolic, free, path):
+    slow = catageo.plan(free, parabolic, START, GOAL, max_speed=0.4, step_m=0.1, saturation_m=0.3)
+    assert slow.saturation_m == 0.3 and slow.saturation == 0.3
+    np.testing.assert_allclose(np.diff(slow.s_m)[:-1], 0.1, atol=1e-12)
+    assert slow.s_m[-1] == pytest.approx(slow.length_m, rel=1e-6)
+    v = slow.velocity_mps
+    assert (v <= 0.4 + 1e-12).all() and (v >= 0.05 * 0.4 - 1e-12).all()
+    np.testing.assert_allclose(v, 0.4 * np.clip(slow.clearance_along_m / 0.3, 0.05, 1.0), atol=1e-12)
+    # A lower saturation reaches the top speed closer to obstacles: the path is at top speed longer.
+    assert np.mean(slow.velocity_mps == 0.4) > np.mean(path.velocity_mps == 1.0)
+    # saturation_m = 0 hands over to `saturation` (0: the largest F1).
+    largest = catageo.plan(free, parabolic, START, GOAL, saturation_m=0.0)
+    assert np.isnan(largest.saturation_m)
+    assert largest.saturation == pytest.approx(catageo.FreeSpaceMesh(free, parabolic).clearance("floor").max())
+    o = catageo.PlanningOptions(max_speed=2.0, step_m=0.2, saturation_m=0.5)
+    assert (o.max_speed, o.step_m, o.saturation_m) == (2.0, 0.2, 0.5)
+    assert (catageo.PlanningOptions().saturation_m, catageo.PlanningOptions().max_speed,
+            catageo.PlanningOptions().step_m) == (1.0, 1.0, 0.05)
+    for bad in (dict(max_speed=0.0), dict(step_m=-1.0), dict(saturation_m=-0.1)):
+        with pytest.raises(catageo.InvalidArgument):
+            catageo.plan(free, parabolic, START, GOAL, **bad)
+
+
+def test_paths_in_other_metrics_have_no_saturation_in_metres(parabolic, free):
+    e = catageo.plan(free, parabolic, START, GOAL, metric="euclidean")
+    assert np.isnan(e.saturation_m) and e.saturation > 0
+    assert e.path_m.shape[1] == 2 and len(e.path_m) > 0  # metres for a controller all the same
+    camera = catageo.Camera(image_size=(800, 600), xi=1.0, fx=250.0, fy=250.0, cx=399.5, cy=299.5,
+                            blind_radius=40.0, rim_radius=290.0)  # no floor_height: no metres
+    mask = np.zeros((600, 800), np.uint8)
+    mask[:, 480:580] = 255
+    p = catageo.plan(mask, camera, (529.5, 250.0), (529.5, 350.0), metric="sphere")
+    assert p.path_m.shape == (0, 2) and p.poses.shape == (0, 3) and p.s_m.shape == (0,)
+    assert p.clearance_along_m.shape == (0,) and p.velocity_mps.shape == (0,)
+
+
+def test_a_plan_beyond_the_floor_horizon_is_refused(parabolic, free):
+    # The parabola sees the horizon at fx = 250 px from the principal point; the rim is at 285 px.
+    assert parabolic.horizon_radius == pytest.approx(250.0)
+    beyond = (399.5 + 270.0, 299.5)
+    assert parabolic.in_mirror(beyond) and np.isnan(catageo.pixel_to_robot(parabolic, catageo.FloorPlane.of(parabolic),
+                                                                            beyond)).all()
+    everywhere = np.full_like(free, 255)
+    with pytest.raises(catageo.PlanningError, match="beyond the floor horizon") as e:
+        catageo.plan(everywhere, parabolic, beyond, GOAL)
+    assert e.value.reason == catageo.PlanningErrorReason.beyond_horizon
+
+
+def test_a_plan_may_start_at_the_robot(parabolic, free):
+    robot = catageo.robot_pixel(parabolic)
+    assert robot == parabolic.principal_point and not parabolic.in_mirror(robot)  # inside the blind spot
+    p = catageo.plan(free, parabolic, robot, GOAL)
+    np.testing.assert_allclose(p.pixels[0], robot, atol=1e-9)
+    np.testing.assert_allclose(p.path_m[0], (0.0, 0.0), atol=1e-9)  # the robot frame's origin
+    assert p.s_m[-1] == pytest.approx(p.length_m, rel=1e-6)
