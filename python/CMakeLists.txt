@@ -34,6 +34,7 @@ pybind11_add_module(catageo_python MODULE NO_EXTRAS
   src/eikonal.cpp
   src/freespace.cpp
   src/planning.cpp
+  src/navigator.cpp
   src/views.cpp
   src/io.cpp
 )

@@ -18,6 +18,7 @@ void bindMesh(pybind11::module_& m);
 void bindEikonal(pybind11::module_& m);
 void bindFreeSpace(pybind11::module_& m);
 void bindPlanning(pybind11::module_& m);
+void bindNavigator(pybind11::module_& m);
 void bindViews(pybind11::module_& m);
 void bindIo(pybind11::module_& m);
 

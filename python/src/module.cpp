@@ -20,6 +20,7 @@ PYBIND11_MODULE(_catageo, m) {
   bindEikonal(m);
   bindFreeSpace(m);
   bindPlanning(m);
+  bindNavigator(m);
   bindViews(m);
   bindIo(m);
 }

@@ -27,7 +27,8 @@ def own_members(cls):
     names = {k for k in vars(cls) if not k.startswith("_")}
     if is_enum(cls):
         return names - {"name", "value"}
-    return names | {k for k in ("__init__", "__add__", "__len__", "__copy__") if k in vars(cls)
+    special = ("__init__", "__add__", "__len__", "__copy__", "__enter__", "__exit__")
+    return names | {k for k in special if k in vars(cls)
                     and not type(vars(cls)[k]).__name__ == "wrapper_descriptor"}
 
 
@@ -111,27 +112,36 @@ def test_the_stubs_name_what_the_module_has():
         if not isinstance(node, ast.ClassDef) or name in EXCEPTIONS - {"PlanningError"}:
             continue
         cls = getattr(catageo, name)
-        members = {}
-        for item in node.body:
-            if isinstance(item, ast.FunctionDef):
-                members[item.name] = item
-            elif isinstance(item, ast.AnnAssign):
-                members[item.target.id] = item
-            elif isinstance(item, ast.Assign):
-                members[item.targets[0].id] = item
         if name == "PlanningError":
-            assert cls.Reason is catageo.PlanningErrorReason
+            assert cls.Reason is catageo.PlanningErrorReason and cls.frame is None
             continue
-        assert set(members) == own_members(cls), name
-        for member, item in members.items():
-            value = vars(cls)[member]
-            if isinstance(item, ast.AnnAssign) and "ClassVar" not in ast.unparse(item.annotation):
-                assert isinstance(value, property) and value.fset is not None, f"{name}.{member} is read-only"
-            decorators = [ast.unparse(d) for d in getattr(item, "decorator_list", [])]
-            if "property" in decorators:
-                assert isinstance(value, property) and value.fset is None, f"{name}.{member} is writable"
-            if "staticmethod" in decorators:
-                assert isinstance(value, staticmethod), f"{name}.{member} is not static"
+        check_stub_class(name, cls, node)
+
+
+def check_stub_class(name, cls, node):
+    """The members a class's stub names are the class's own, read-only where it says so; classes
+    nested in it (NavigationFrame.Seconds) likewise."""
+    members = {}
+    for item in node.body:
+        if isinstance(item, (ast.FunctionDef, ast.ClassDef)):
+            members[item.name] = item
+        elif isinstance(item, ast.AnnAssign):
+            members[item.target.id] = item
+        elif isinstance(item, ast.Assign):
+            members[item.targets[0].id] = item
+    assert set(members) == own_members(cls), name
+    for member, item in members.items():
+        if isinstance(item, ast.ClassDef):
+            check_stub_class(f"{name}.{member}", getattr(cls, member), item)
+            continue
+        value = vars(cls)[member]
+        if isinstance(item, ast.AnnAssign) and "ClassVar" not in ast.unparse(item.annotation):
+            assert isinstance(value, property) and value.fset is not None, f"{name}.{member} is read-only"
+        decorators = [ast.unparse(d) for d in getattr(item, "decorator_list", [])]
+        if "property" in decorators:
+            assert isinstance(value, property) and value.fset is None, f"{name}.{member} is writable"
+        if "staticmethod" in decorators:
+            assert isinstance(value, staticmethod), f"{name}.{member} is not static"
 
 
 def test_the_stubs_name_every_parameter():

@@ -138,6 +138,14 @@ def test_planning_releases_the_gil(camera, label):
     assert space.mesh.vertex_count > 10000
 
 
+def test_the_navigator_releases_the_gil(camera):
+    image = catageo.read_image(SCENES / "obstacles_indoor_parabolic.png")
+    nav = assert_releases_the_gil(lambda: catageo.Navigator(camera))
+    frame = assert_releases_the_gil(lambda: nav.process(image, (558.8, 190.9), (213.0, 276.2)))
+    assert len(frame.riemannian) > 0
+    assert assert_releases_the_gil(lambda: nav.free_space(image)).mask.any()
+
+
 def test_two_threads_take_clearly_less_than_twice_one_solve(camera, grid):
     metric = catageo.MetricField.sphere(camera)
     solvers = [catageo.FastMarching(grid, metric) for _ in range(2)]
