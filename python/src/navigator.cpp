@@ -73,7 +73,8 @@ void bindNavigator(py::module_& m) {
       .def_readwrite("free_space", &NavigatorOptionsPy::free_space, "FreeSpaceOptions of each frame's free space")
       .def_readwrite("riemannian", &NavigatorOptionsPy::riemannian,
                      "PlanningOptions of the Riemannian planner (the floor metric when the calibration has\n"
-                     "floor_height, else the sphere metric); its mesh and floor_radius are the shared mesh's")
+                     "floor_height, else the sphere metric); its floor_radius is also the shared mesh's, its\n"
+                     "mesh is unused (see mesh)")
       .def_readwrite("euclidean", &NavigatorOptionsPy::euclidean,
                      "PlanningOptions of the Euclidean planner of the paper's comparison (its metric is set\n"
                      "to euclidean); it shares the Riemannian planner's mesh")
