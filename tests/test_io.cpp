@@ -329,3 +329,15 @@ TEST(WriteImage, FormatsThatCannotKeepTheValuesAreRefused) {
   EXPECT_EQ(cv::norm(readImage(png, cv::IMREAD_UNCHANGED), deep, cv::NORM_INF), 0.0);
   for (const auto& f : {png, tiff}) ::unlink(f.c_str());
 }
+
+TEST(WriteImage, AnUnknownExtensionIsRefusedBeforeTheWorkAsWhenWriting) {
+  // checkImageOutput runs before the work that makes an output: it refuses
+  // what writeImage would, an extension without an encoder included.
+  const std::string xyz = scratch("out.xyz");
+  const cv::Mat img(4, 5, CV_8U, cv::Scalar(7));
+  EXPECT_THROW(writeImage(xyz, img), InvalidArgument);
+  const std::string msg = errorOf([&] { checkImageOutput(xyz, CV_8U); });
+  EXPECT_NE(msg.find("out.xyz: cannot encode as .xyz"), std::string::npos) << msg;
+  EXPECT_FALSE(std::filesystem::exists(xyz));
+  EXPECT_NO_THROW(checkImageOutput(scratch("out.png"), CV_8U));
+}

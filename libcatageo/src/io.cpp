@@ -499,7 +499,10 @@ void checkKeepsType(const std::string& path, const std::string& ext, int type) {
 }  // namespace
 
 void checkImageOutput(const std::string& path, int type, bool overwrite, const std::string& format) {
-  checkKeepsType(path, imageExtension(path, format), type);
+  const std::string ext = imageExtension(path, format);
+  // As writeImage's encoder would: an extension OpenCV has no writer for.
+  if (!cv::haveImageWriter("x" + ext)) throw InvalidArgument(path + ": cannot encode as " + ext + ": no encoder");
+  checkKeepsType(path, ext, type);
   if (path != "-") {
     if (path.empty()) throw IoError(path, IoError::Operation::Write, "empty output path");
     checkTarget(path, overwrite);

@@ -76,6 +76,8 @@ def test_outputs_are_checked_before_the_work(tmp_path):
         catageo.check_image_output(tmp_path / "f.png", np.float32)  # PNG cannot keep floats
     with pytest.raises(catageo.InvalidArgument):
         catageo.check_image_output(tmp_path / "d.jpg", np.uint16)  # JPEG takes 8 bits
+    with pytest.raises(catageo.InvalidArgument, match="cannot encode as .xyz"):
+        catageo.check_image_output(tmp_path / "a.xyz", np.uint8)  # no encoder, as write_image says
     with pytest.raises(catageo.InvalidArgument, match="write a .tiff"):
         catageo.check_image_output(tmp_path / "f", np.float64, format=".png")  # the format overrides the path
     (tmp_path / "there.png").write_bytes(b"")
