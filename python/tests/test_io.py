@@ -84,7 +84,7 @@ def test_outputs_are_checked_before_the_work(tmp_path):
     with pytest.raises(catageo.IoError):
         catageo.check_image_output(tmp_path / "there.png", np.uint8, overwrite=False)
     with pytest.raises(catageo.IoError):
-        catageo.check_image_output(tmp_path, np.uint8, format="png")  # a directory
+        catageo.check_image_output(tmp_path, np.uint8, format=".png")  # a directory
     with pytest.raises(catageo.InvalidArgument, match="dtype"):
         catageo.check_image_output(tmp_path / "c.png", np.complex64)
     with pytest.raises(catageo.InvalidArgument, match="channels"):
