@@ -11,6 +11,7 @@ add_library(catageo SHARED
   src/freespace.cpp
   src/planning.cpp
   src/views.cpp
+  src/occupancy.cpp
   src/io.cpp
   src/image_header.cpp
 )

@@ -12,12 +12,14 @@ add_executable(catageo_tests
   test_freespace.cpp
   test_planning.cpp
   test_views.cpp
+  test_occupancy.cpp
   test_stress.cpp
   test_threads.cpp
   test_io.cpp
 )
+find_package(nlohmann_json 3 REQUIRED)  # the scenes' JSON
 target_link_libraries(catageo_tests PRIVATE catageo::catageo opencv_ccalib opencv_calib3d
-  GTest::gtest GTest::gtest_main)
+  nlohmann_json::nlohmann_json GTest::gtest GTest::gtest_main)
 target_compile_definitions(catageo_tests PRIVATE
   CATAGEO_TEST_DATA="${CMAKE_CURRENT_SOURCE_DIR}/data"
   CATAGEO_SAMPLE_DATA="${PROJECT_SOURCE_DIR}/data")
