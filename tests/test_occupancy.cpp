@@ -300,12 +300,7 @@ TEST_P(OccupancyOfLabel, AgreesWithTheSceneFloor) {
   // outline, the first non-free floor point along each ray from the robot
   // is occupied, and free floor hidden behind an obstacle is unknown.
   const std::string base = kScenes + GetParam();
-  CameraParameters p = readCalibration(base + ".yaml").parameters();
-  // The parabolic renders show the mirror only inside the square
-  // |u - c| <= 208 px (POV-Ray cuts the paraboloid there, inside its
-  // 285 px rim): the floor beyond is not seen, and the label is black there.
-  if (p.xi == 1.0) p.rim_radius = 208.0;
-  const UnifiedCamera cam(p);
+  const UnifiedCamera cam = readCalibration(base + ".yaml");
   const cv::Mat label = cv::imread(base + "_label.png", cv::IMREAD_GRAYSCALE);
   ASSERT_FALSE(label.empty());
   std::ifstream in(base + ".json");
@@ -367,7 +362,7 @@ TEST_P(OccupancyOfLabel, AgreesWithTheSceneFloor) {
     int row, col;
     cv::Vec2d u;
     if (rho >= 5.0 || !g.cellOf(foot, row, col) || pixelSize(cam, floor, {foot.x, foot.y}) > 2 * r ||
-        !robotToPixel(cam, floor, {foot.x, foot.y}, u) || cam.radius({u[0], u[1]}) > p.rim_radius - 2.0)
+        !robotToPixel(cam, floor, {foot.x, foot.y}, u) || cam.radius({u[0], u[1]}) > cam.effectiveRimRadius() - 2.0)
       continue;
     ++rays;
     const double t = tolerance(foot) + r / std::sqrt(2.0);
