@@ -212,6 +212,24 @@ std::string describe(const ViewOptions& o) {
          " fov " + std::to_string(o.fov);
 }
 
+// Runs `check` on every sample camera (those with xi > 0 only, unless
+// `with_perspective_camera`) and every sample view, with the view's maps
+// and closed form and the camera's robot_R_sphere.
+template <class Check>
+void forEachCameraAndView(bool with_perspective_camera, Check check) {
+  for (const auto& nc : test::allCameras()) {
+    if (!with_perspective_camera && nc.camera.xi() == 0.0) continue;
+    const cv::Matx33d robot_R_sphere = RobotFrame::of(nc.camera, FloorPlane::of(nc.camera)).robot_R_sphere;
+    for (const ViewOptions& o : sampleViews()) {
+      SCOPED_TRACE(nc.name + " " + describe(o));
+      const ClosedForm cf{o, o.elevation_top * kDeg, o.elevation_bottom * kDeg};
+      cv::Mat mx, my;
+      viewMaps(nc.camera, o, mx, my);
+      check(nc.camera, o, cf, mx, my, robot_R_sphere);
+    }
+  }
+}
+
 }  // namespace
 
 TEST(Views, KnownPointsLandWhereTheClosedFormsSay) {
@@ -219,80 +237,66 @@ TEST(Views, KnownPointsLandWhereTheClosedFormsSay) {
   // projects them, land in each view where the closed-form pinhole,
   // cylinder or lon-lat projection says: through the maps (the view pixel
   // of the closed form maps back to the point's image pixel) and through
-  // pathToView.
-  for (const auto& nc : test::allCameras()) {
-    if (nc.camera.xi() == 0.0) continue;  // a perspective camera sees one hemisphere: below
-    const UnifiedCamera& cam = nc.camera;
-    const cv::Matx33d sphere_R_robot = RobotFrame::of(cam, FloorPlane::of(cam)).robot_R_sphere.t();
-    for (const ViewOptions& o : sampleViews()) {
-      SCOPED_TRACE(nc.name + " " + describe(o));
-      const ClosedForm cf{o, o.elevation_top * kDeg, o.elevation_bottom * kDeg};
-      cv::Mat mx, my;
-      viewMaps(cam, o, mx, my);
-      int checked = 0;
-      for (int j = 0; j < o.size.height; j += 6)
-        for (int i = 0; i < o.size.width; i += 6) {
-          if (mx.at<float>(j, i) < 0) continue;
-          // The point 3 m away along the closed form's ray of pixel (i, j).
-          const cv::Vec3d d = cf.direction(i, j);
-          const cv::Vec3d X = d * (3.0 / cv::norm(d));
-          cv::Vec2d u;
-          ASSERT_TRUE(cam.project(sphere_R_robot * X, u));
-          EXPECT_NEAR(mx.at<float>(j, i), u[0], 2e-3) << i << "," << j;
-          EXPECT_NEAR(my.at<float>(j, i), u[1], 2e-3) << i << "," << j;
-          const ViewPath path = pathToView({{u[0], u[1]}}, cam, o);
-          ASSERT_EQ(path.size(), 1u);
-          ASSERT_EQ(path[0].size(), 1u);
-          cv::Point2d px;
-          ASSERT_TRUE(cf.pixel(X, px));
-          EXPECT_NEAR(path[0][0].x, px.x, 1e-6);
-          EXPECT_NEAR(path[0][0].y, px.y, 1e-6);
-          EXPECT_NEAR(px.x, i, 1e-9);
-          EXPECT_NEAR(px.y, j, 1e-9);
-          ++checked;
-        }
-      EXPECT_GT(checked, 20);
-    }
-  }
+  // pathToView. (A perspective camera, xi = 0, sees only the hemisphere
+  // below: it is left out.)
+  forEachCameraAndView(false, [](const UnifiedCamera& cam, const ViewOptions& o, const ClosedForm& cf,
+                               const cv::Mat& mx, const cv::Mat& my, const cv::Matx33d& robot_R_sphere) {
+    const cv::Matx33d sphere_R_robot = robot_R_sphere.t();
+    int checked = 0;
+    for (int j = 0; j < o.size.height; j += 6)
+      for (int i = 0; i < o.size.width; i += 6) {
+        if (mx.at<float>(j, i) < 0) continue;
+        // The point 3 m away along the closed form's ray of pixel (i, j).
+        const cv::Vec3d d = cf.direction(i, j);
+        const cv::Vec3d X = d * (3.0 / cv::norm(d));
+        cv::Vec2d u;
+        ASSERT_TRUE(cam.project(sphere_R_robot * X, u));
+        EXPECT_NEAR(mx.at<float>(j, i), u[0], 2e-3) << i << "," << j;
+        EXPECT_NEAR(my.at<float>(j, i), u[1], 2e-3) << i << "," << j;
+        const ViewPath path = pathToView({{u[0], u[1]}}, cam, o);
+        ASSERT_EQ(path.size(), 1u);
+        ASSERT_EQ(path[0].size(), 1u);
+        cv::Point2d px;
+        ASSERT_TRUE(cf.pixel(X, px));
+        EXPECT_NEAR(path[0][0].x, px.x, 1e-6);
+        EXPECT_NEAR(path[0][0].y, px.y, 1e-6);
+        EXPECT_NEAR(px.x, i, 1e-9);
+        EXPECT_NEAR(px.y, j, 1e-9);
+        ++checked;
+      }
+    EXPECT_GT(checked, 20);
+  });
 }
-
 TEST(Views, MapsRoundTripWithLift) {
   // Every pixel a map says is seen lifts, through the camera, to the
   // direction whose closed-form view pixel is that pixel; pixels it calls
   // unseen do not project into the mirror.
-  for (const auto& nc : test::allCameras()) {
-    const UnifiedCamera& cam = nc.camera;
-    const cv::Matx33d robot_R_sphere = RobotFrame::of(cam, FloorPlane::of(cam)).robot_R_sphere;
-    for (const ViewOptions& o : sampleViews()) {
-      SCOPED_TRACE(nc.name + " " + describe(o));
-      const ClosedForm cf{o, o.elevation_top * kDeg, o.elevation_bottom * kDeg};
-      cv::Mat mx, my;
-      viewMaps(cam, o, mx, my);
-      double worst = 0.0;
-      int seen = 0, unseen = 0;
-      for (int j = 0; j < o.size.height; ++j)
-        for (int i = 0; i < o.size.width; ++i) {
-          const cv::Point2d u(mx.at<float>(j, i), my.at<float>(j, i));
-          if (u.x < 0) {
-            cv::Vec2d v;
-            const bool projects = cam.project(robot_R_sphere.t() * cf.direction(i, j), v);
-            EXPECT_FALSE(projects && cam.inMirror({v[0], v[1]})) << i << "," << j;
-            ++unseen;
-            continue;
-          }
-          cv::Vec3d s;
-          ASSERT_TRUE(cam.lift({u.x, u.y}, s));
-          cv::Point2d px;
-          ASSERT_TRUE(cf.pixel(robot_R_sphere * s, px));
-          worst = std::max(worst, cv::norm(px - cv::Point2d(i, j)));
-          ++seen;
+  forEachCameraAndView(true, [](const UnifiedCamera& cam, const ViewOptions& o, const ClosedForm& cf,
+                              const cv::Mat& mx, const cv::Mat& my, const cv::Matx33d& robot_R_sphere) {
+    double worst = 0.0;
+    int seen = 0, unseen = 0;
+    for (int j = 0; j < o.size.height; ++j)
+      for (int i = 0; i < o.size.width; ++i) {
+        const cv::Point2d u(mx.at<float>(j, i), my.at<float>(j, i));
+        if (u.x < 0) {
+          cv::Vec2d v;
+          const bool projects = cam.project(robot_R_sphere.t() * cf.direction(i, j), v);
+          EXPECT_FALSE(projects && cam.inMirror({v[0], v[1]})) << i << "," << j;
+          ++unseen;
+          continue;
         }
-      // A perspective camera (xi = 0) sees only 45 deg about the nadir:
-      // nothing of the horizontal views.
-      if (cam.xi() > 0.0 || o.pitch < -50) EXPECT_GT(seen, 0);
-      EXPECT_LT(worst, 0.02);  // float maps
-    }
-  }
+        cv::Vec3d s;
+        ASSERT_TRUE(cam.lift({u.x, u.y}, s));
+        cv::Point2d px;
+        ASSERT_TRUE(cf.pixel(robot_R_sphere * s, px));
+        worst = std::max(worst, cv::norm(px - cv::Point2d(i, j)));
+        ++seen;
+      }
+    // A perspective camera (xi = 0) sees only 45 deg about the nadir:
+    // nothing of the horizontal views.
+    if (cam.xi() > 0.0 || o.pitch < -50) EXPECT_GT(seen, 0);
+    EXPECT_LT(worst, 0.02);  // float maps
+  });
 }
 
 TEST(Views, MapsEqualCvOmnidirWhereItsMapsFit) {
@@ -300,57 +304,50 @@ TEST(Views, MapsEqualCvOmnidirWhereItsMapsFit) {
   // given the rotation R from the sphere frame to its own frame and the
   // matrix P of its output: ours must equal its maps wherever ours are
   // seen (omnidir's have no "unseen").
-  for (const auto& nc : test::allCameras()) {
-    if (nc.camera.xi() == 0.0) continue;
-    const UnifiedCamera& cam = nc.camera;
+  forEachCameraAndView(false, [](const UnifiedCamera& cam, const ViewOptions& o, const ClosedForm& cf,
+                               const cv::Mat& mx, const cv::Mat& my, const cv::Matx33d& robot_R_sphere) {
     const CameraParameters& cp = cam.parameters();
-    const cv::Matx33d robot_R_sphere = RobotFrame::of(cam, FloorPlane::of(cam)).robot_R_sphere;
     const cv::Mat K(cam.cameraMatrix()), D = (cv::Mat_<double>(1, 4) << cp.distortion[0], cp.distortion[1],
                                                 cp.distortion[2], cp.distortion[3]);
     const cv::Mat xi = (cv::Mat_<double>(1, 1) << cam.xi());
-    for (const ViewOptions& o : sampleViews()) {
-      SCOPED_TRACE(nc.name + " " + describe(o));
-      const ClosedForm cf{o, o.elevation_top * kDeg, o.elevation_bottom * kDeg};
-      cv::Matx33d R, P;
-      int flag;
-      const double dpsi = o.fov * kDeg / o.size.width, psi0 = (o.yaw + 0.5 * o.fov) * kDeg;
-      if (o.projection == ViewProjection::Perspective) {
-        flag = cv::omnidir::RECTIFY_PERSPECTIVE;
-        R = cf.camFromRobot() * robot_R_sphere;
-        P = cv::Matx33d(cf.focal(), 0, (o.size.width - 1) / 2.0, 0, cf.focal(), (o.size.height - 1) / 2.0, 0, 0, 1);
-      } else if (o.projection == ViewProjection::Cylindrical) {
-        // omnidir: (theta, h) = P^-1 (x, y, 1), ray (cos theta, sin theta, h)
-        // in its frame; here its frame is the robot's, theta = psi, h = tan e.
-        flag = cv::omnidir::RECTIFY_CYLINDRICAL;
-        R = robot_R_sphere;
-        const double t0 = std::tan(cf.top), dt = (t0 - std::tan(cf.bottom)) / o.size.height;
-        P = cv::Matx33d(-1 / dpsi, 0, psi0 / dpsi - 0.5, 0, -1 / dt, t0 / dt - 0.5, 0, 0, 1);
-      } else {
-        // omnidir: ray (-cos theta, -sin theta cos h, sin theta sin h): with
-        // its axes (-z, -x, y) of the robot frame, theta = 90 deg - e (from
-        // the row) and h = psi (from the column).
-        flag = cv::omnidir::RECTIFY_LONGLATI;
-        R = cv::Matx33d(0, 0, -1, -1, 0, 0, 0, 1, 0) * robot_R_sphere;
-        const double de = (cf.top - cf.bottom) / o.size.height;
-        const cv::Matx33d iP(0, de, CV_PI / 2 - cf.top + 0.5 * de, -dpsi, 0, psi0 - 0.5 * dpsi, 0, 0, 1);
-        P = iP.inv();
-      }
-      cv::Mat ox, oy, mx, my;
-      cv::omnidir::initUndistortRectifyMap(K, D, xi, cv::Mat(R), cv::Mat(P), o.size, CV_32FC1, ox, oy, flag);
-      viewMaps(cam, o, mx, my);
-      double worst = 0.0;
-      int n = 0;
-      for (int j = 0; j < o.size.height; ++j)
-        for (int i = 0; i < o.size.width; ++i) {
-          if (mx.at<float>(j, i) < 0) continue;
-          worst = std::max(worst, std::hypot(double(mx.at<float>(j, i)) - ox.at<float>(j, i),
-                                             double(my.at<float>(j, i)) - oy.at<float>(j, i)));
-          ++n;
-        }
-      EXPECT_GT(n, 100);
-      EXPECT_LT(worst, 2e-3);
+    cv::Matx33d R, P;
+    int flag;
+    const double dpsi = o.fov * kDeg / o.size.width, psi0 = (o.yaw + 0.5 * o.fov) * kDeg;
+    if (o.projection == ViewProjection::Perspective) {
+      flag = cv::omnidir::RECTIFY_PERSPECTIVE;
+      R = cf.camFromRobot() * robot_R_sphere;
+      P = cv::Matx33d(cf.focal(), 0, (o.size.width - 1) / 2.0, 0, cf.focal(), (o.size.height - 1) / 2.0, 0, 0, 1);
+    } else if (o.projection == ViewProjection::Cylindrical) {
+      // omnidir: (theta, h) = P^-1 (x, y, 1), ray (cos theta, sin theta, h)
+      // in its frame; here its frame is the robot's, theta = psi, h = tan e.
+      flag = cv::omnidir::RECTIFY_CYLINDRICAL;
+      R = robot_R_sphere;
+      const double t0 = std::tan(cf.top), dt = (t0 - std::tan(cf.bottom)) / o.size.height;
+      P = cv::Matx33d(-1 / dpsi, 0, psi0 / dpsi - 0.5, 0, -1 / dt, t0 / dt - 0.5, 0, 0, 1);
+    } else {
+      // omnidir: ray (-cos theta, -sin theta cos h, sin theta sin h): with
+      // its axes (-z, -x, y) of the robot frame, theta = 90 deg - e (from
+      // the row) and h = psi (from the column).
+      flag = cv::omnidir::RECTIFY_LONGLATI;
+      R = cv::Matx33d(0, 0, -1, -1, 0, 0, 0, 1, 0) * robot_R_sphere;
+      const double de = (cf.top - cf.bottom) / o.size.height;
+      const cv::Matx33d iP(0, de, CV_PI / 2 - cf.top + 0.5 * de, -dpsi, 0, psi0 - 0.5 * dpsi, 0, 0, 1);
+      P = iP.inv();
     }
-  }
+    cv::Mat ox, oy;
+    cv::omnidir::initUndistortRectifyMap(K, D, xi, cv::Mat(R), cv::Mat(P), o.size, CV_32FC1, ox, oy, flag);
+    double worst = 0.0;
+    int n = 0;
+    for (int j = 0; j < o.size.height; ++j)
+      for (int i = 0; i < o.size.width; ++i) {
+        if (mx.at<float>(j, i) < 0) continue;
+        worst = std::max(worst, std::hypot(double(mx.at<float>(j, i)) - ox.at<float>(j, i),
+                                           double(my.at<float>(j, i)) - oy.at<float>(j, i)));
+        ++n;
+      }
+    EXPECT_GT(n, 100);
+    EXPECT_LT(worst, 2e-3);
+  });
 }
 
 TEST(Views, TheMirrorsElevationsByDefault) {
