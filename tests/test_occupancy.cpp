@@ -183,22 +183,26 @@ TEST(Occupancy, LayoutFollowsTheRobotFrame) {
 }
 
 TEST(Occupancy, TheBodyIsFootprintNextToTheRobotAndHidesTheFloorBeyond) {
-  // All the floor is free, and a body mask covers a sector next to the
-  // blind spot (toward the image's right: the robot's -y) and a blob
+  // All the floor is free, and the camera's body mask covers a sector next
+  // to the blind spot (toward the image's right: the robot's -y) and a blob
   // further out ahead: the sector is free floor of the footprint, not an
   // obstacle; the floor hidden behind the blob is unknown, not occupied.
-  const UnifiedCamera cam(test::baseParameters(15.0 / 17.0));
-  const FloorPlane floor = FloorPlane::of(cam);
-  const cv::Mat mask(cam.imageSize(), CV_8U, cv::Scalar(255));
-  cv::Mat body = cv::Mat::zeros(cam.imageSize(), CV_8U);
+  const CameraParameters params = test::baseParameters(15.0 / 17.0);
+  const UnifiedCamera plain_cam(params);
+  const FloorPlane floor = FloorPlane::of(plain_cam);
+  const cv::Mat mask(plain_cam.imageSize(), CV_8U, cv::Scalar(255));
+  cv::Mat body = cv::Mat::zeros(plain_cam.imageSize(), CV_8U);
   for (int y = 0; y < body.rows; ++y)
     for (int x = 0; x < body.cols; ++x) {
       cv::Vec2d p;
-      if (!pixelToRobot(cam, floor, {double(x), double(y)}, p)) continue;
+      if (!pixelToRobot(plain_cam, floor, {double(x), double(y)}, p)) continue;
       if (p[1] < -0.2 && std::abs(p[0]) < 0.3 && p[1] > -0.9) body.at<uchar>(y, x) = 255;  // beside the robot
       if (std::hypot(p[0] - 1.5, p[1]) < 0.2) body.at<uchar>(y, x) = 255;                  // a mast ahead
     }
-  const OccupancyGrid g = occupancyGrid(mask, cam, floor, {0.05, {120, 120}}, body);
+  CameraParameters with_body = params;
+  with_body.body_mask = body;
+  const UnifiedCamera cam(with_body);
+  const OccupancyGrid g = occupancyGrid(mask, cam, floor, {0.05, {120, 120}});
   int row, col;
   ASSERT_TRUE(g.cellOf({0.0, -0.7}, row, col));
   EXPECT_EQ(cell(g, row, col), OccupancyGrid::kFree);
@@ -213,7 +217,7 @@ TEST(Occupancy, TheBodyIsFootprintNextToTheRobotAndHidesTheFloorBeyond) {
   // obstacles: the feet of the sector and of the blob are occupied.
   cv::Mat masked = mask.clone();
   masked.setTo(0, body);
-  const OccupancyGrid hit = occupancyGrid(masked, cam, floor, {0.05, {120, 120}});
+  const OccupancyGrid hit = occupancyGrid(masked, plain_cam, floor, {0.05, {120, 120}});
   EXPECT_TRUE(occupiedNear(hit, {1.3, 0.0}, 0.08));
   EXPECT_TRUE(occupiedNear(hit, {0.0, -0.35}, 0.1));
   EXPECT_FALSE(occupiedNear(hit, {0.0, 0.35}, 0.1));
@@ -228,20 +232,74 @@ double sdBox(const cv::Vec2d& p, double x0, double y0, double x1, double y1) {
   return std::hypot(std::max(dx, 0.0), std::max(dy, 0.0));
 }
 
+// An obstacle's footprint on the floor: a disc, or a polygon (boxes are
+// four-cornered polygons).
+struct Footprint {
+  bool disc = false;
+  cv::Vec2d centre;
+  double radius = 0.0;
+  std::vector<cv::Vec2d> corners;
+
+  static Footprint of(const nlohmann::json& o) {
+    Footprint f;
+    if (o[0] == "disc") {
+      f.disc = true;
+      f.centre = {o[1].get<double>(), o[2].get<double>()};
+      f.radius = o[3];
+    } else if (o[0] == "box") {
+      const double x0 = o[1], y0 = o[2], x1 = o[3], y1 = o[4];
+      f.corners = {{x0, y0}, {x1, y0}, {x1, y1}, {x0, y1}};
+    } else {
+      for (const auto& q : o[1]) f.corners.emplace_back(q[0].get<double>(), q[1].get<double>());
+    }
+    return f;
+  }
+  // Signed distance [m]: negative inside.
+  double sd(const cv::Vec2d& p) const {
+    if (disc) return cv::norm(p - centre) - radius;
+    double best = INFINITY;
+    bool in = false;
+    for (size_t k = 0, n = corners.size(); k < n; ++k) {
+      const cv::Vec2d a = corners[k], b = corners[(k + 1) % n], ab = b - a;
+      const double t = std::clamp((p - a).dot(ab) / ab.dot(ab), 0.0, 1.0);
+      best = std::min(best, cv::norm(p - (a + t * ab)));
+      if ((a[1] > p[1]) != (b[1] > p[1]) && p[0] < a[0] + (p[1] - a[1]) / (b[1] - a[1]) * ab[0]) in = !in;
+    }
+    return in ? -best : best;
+  }
+  // The points where the half-lines from the origin that graze it touch it.
+  std::vector<cv::Vec2d> grazingPoints() const {
+    if (disc) {
+      const double dist = cv::norm(centre), half = std::asin(radius / dist);
+      const double tangent = std::sqrt(dist * dist - radius * radius), bearing = std::atan2(centre[1], centre[0]);
+      return {tangent * cv::Vec2d(std::cos(bearing - half), std::sin(bearing - half)),
+              tangent * cv::Vec2d(std::cos(bearing + half), std::sin(bearing + half))};
+    }
+    cv::Vec2d mean(0, 0);
+    for (const auto& q : corners) mean += q * (1.0 / corners.size());
+    const double centre_bearing = std::atan2(mean[1], mean[0]);
+    cv::Vec2d lo, hi;
+    double a_lo = INFINITY, a_hi = -INFINITY;
+    for (const cv::Vec2d& q : corners) {
+      const double a = std::remainder(std::atan2(q[1], q[0]) - centre_bearing, 2 * CV_PI);
+      if (a < a_lo) a_lo = a, lo = q;
+      if (a > a_hi) a_hi = a, hi = q;
+    }
+    return {lo, hi};
+  }
+};
+
+// A scene's floor from its JSON, in the sphere frame's floor coordinates.
 struct SceneFloor {
   std::vector<std::array<double, 4>> free_rects;
-  nlohmann::json obstacles;
+  std::vector<Footprint> obstacles;
 
-  double sdObstacle(const nlohmann::json& o, const cv::Vec2d& p) const {
-    if (o[0] == "disc") return std::hypot(p[0] - o[1].get<double>(), p[1] - o[2].get<double>()) - o[3].get<double>();
-    return sdBox(p, o[1], o[2], o[3], o[4]);
-  }
   // Negative on the free floor, 0 on its outline, positive elsewhere; a
   // 1-Lipschitz bound of the exact signed distance, exact on the outline.
   double sdFree(const cv::Vec2d& p) const {
     double in_rects = INFINITY, in_obstacles = INFINITY;
     for (const auto& r : free_rects) in_rects = std::min(in_rects, sdBox(p, r[0], r[1], r[2], r[3]));
-    for (const auto& o : obstacles) in_obstacles = std::min(in_obstacles, sdObstacle(o, p));
+    for (const auto& o : obstacles) in_obstacles = std::min(in_obstacles, o.sd(p));
     return std::max(in_rects, -in_obstacles);
   }
   // The distance from p to the edges of the obstacles' shadows: the
@@ -250,33 +308,12 @@ struct SceneFloor {
   // image's edge, a pixel wide, anywhere along them.
   double shadowEdgeDistance(const cv::Vec2d& p) const {
     double best = INFINITY;
-    const auto halfLine = [&](const cv::Vec2d& from) {
-      const double len = cv::norm(from);
-      const cv::Vec2d d = from / len;
-      const double t = std::max(len, p.dot(d));
-      best = std::min(best, cv::norm(p - t * d));
-    };
-    for (const auto& o : obstacles) {
-      if (o[0] == "disc") {
-        const cv::Vec2d c(o[1].get<double>(), o[2].get<double>());
-        const double a = o[3], dist = cv::norm(c), half = std::asin(a / dist), tangent = std::sqrt(dist * dist - a * a);
-        const double bearing = std::atan2(c[1], c[0]);
-        for (double side : {-1.0, 1.0})
-          halfLine(tangent * cv::Vec2d(std::cos(bearing + side * half), std::sin(bearing + side * half)));
-      } else {
-        const double x0 = o[1], y0 = o[2], x1 = o[3], y1 = o[4];
-        const double centre = std::atan2(0.5 * (y0 + y1), 0.5 * (x0 + x1));
-        cv::Vec2d lo, hi;
-        double a_lo = INFINITY, a_hi = -INFINITY;
-        for (const cv::Vec2d& q : {cv::Vec2d(x0, y0), cv::Vec2d(x1, y0), cv::Vec2d(x0, y1), cv::Vec2d(x1, y1)}) {
-          const double a = std::remainder(std::atan2(q[1], q[0]) - centre, 2 * CV_PI);
-          if (a < a_lo) a_lo = a, lo = q;
-          if (a > a_hi) a_hi = a, hi = q;
-        }
-        halfLine(lo);
-        halfLine(hi);
+    for (const auto& o : obstacles)
+      for (const cv::Vec2d& from : o.grazingPoints()) {
+        const double len = cv::norm(from);
+        const cv::Vec2d d = from / len;
+        best = std::min(best, cv::norm(p - std::max(len, p.dot(d)) * d));
       }
-    }
     return best;
   }
   // Whether an obstacle hides floor point p from the foot of the viewpoint.
@@ -284,14 +321,21 @@ struct SceneFloor {
     const int n = std::max(2, int(cv::norm(p) / 0.005));
     for (int k = 1; k < n; ++k)
       for (const auto& o : obstacles)
-        if (sdObstacle(o, p * (double(k) / n)) < 0) return true;
+        if (o.sd(p * (double(k) / n)) < 0) return true;
     return false;
   }
 };
 
 }  // namespace
 
-class OccupancyOfLabel : public ::testing::TestWithParam<const char*> {};
+struct LabelScene {
+  const char* path;   // below data/scenes, without extension
+  double resolution;  // [m]
+  bool body;          // NAME_body.png is the camera's body mask
+  bool shadows;       // free floor lies hidden behind obstacles
+};
+
+class OccupancyOfLabel : public ::testing::TestWithParam<LabelScene> {};
 
 TEST_P(OccupancyOfLabel, AgreesWithTheSceneFloor) {
   // The exact label of a ray-traced scene and the floor geometry its JSON
@@ -299,20 +343,29 @@ TEST_P(OccupancyOfLabel, AgreesWithTheSceneFloor) {
   // frame): free cells hold free floor, occupied cells the free floor's
   // outline, the first non-free floor point along each ray from the robot
   // is occupied, and free floor hidden behind an obstacle is unknown.
-  const std::string base = kScenes + GetParam();
-  const UnifiedCamera cam = readCalibration(base + ".yaml");
+  const LabelScene scene_case = GetParam();
+  const std::string name = scene_case.path, base = kScenes + name;
+  CameraParameters params = readCalibration(base + ".yaml").parameters();
+  if (scene_case.body) {
+    params.body_mask = cv::imread(base + "_body.png", cv::IMREAD_GRAYSCALE);
+    ASSERT_FALSE(params.body_mask.empty());
+  }
+  const UnifiedCamera cam(params);
   const cv::Mat label = cv::imread(base + "_label.png", cv::IMREAD_GRAYSCALE);
   ASSERT_FALSE(label.empty());
   std::ifstream in(base + ".json");
   const nlohmann::json scene = nlohmann::json::parse(in);
   SceneFloor sf;
   for (const auto& r : scene["free_rectangles"]) sf.free_rects.push_back({r[0], r[1], r[2], r[3]});
-  sf.obstacles = scene["obstacle_footprints"];
+  for (const auto& o : scene["obstacle_footprints"]) sf.obstacles.push_back(Footprint::of(o));
 
-  const FloorPlane floor = FloorPlane::of(cam);
+  const FloorPlane floor = FloorPlane::of(cam, 1e3);
   const RobotFrame frame = RobotFrame::of(cam, floor);
-  const double r = 0.05;
-  const OccupancyGrid g = occupancyGrid(label, cam, floor, {r, {200, 200}});
+  const double r = scene_case.resolution;
+  // The footprint unknown: what is free has been seen free. (The default,
+  // free footprint is checked below.)
+  OccupancyOptions options{r, {200, 200}, OccupancyGrid::kUnknown};
+  const OccupancyGrid g = occupancyGrid(label, cam, floor, options);
   const auto sphereXY = [&](const cv::Point2d& robot) {
     const cv::Vec3d X = frame.toSphere({robot.x, robot.y, 0.0});
     return cv::Vec2d(X[0], X[1]);
@@ -321,6 +374,7 @@ TEST_P(OccupancyOfLabel, AgreesWithTheSceneFloor) {
   const auto tolerance = [&](const cv::Point2d& robot) {
     return r / std::sqrt(2.0) + 2.0 * pixelSize(cam, floor, {robot.x, robot.y});
   };
+  const double reach = 0.8 * 100 * r;  // well inside the grid
   int n_free = 0, n_occupied = 0, n_shadow = 0;
   for (int i = 0; i < g.cells.rows; ++i)
     for (int j = 0; j < g.cells.cols; ++j) {
@@ -329,40 +383,55 @@ TEST_P(OccupancyOfLabel, AgreesWithTheSceneFloor) {
       const signed char v = cell(g, i, j);
       if (v == OccupancyGrid::kFree) {
         ++n_free;
-        EXPECT_LE(sd, t) << GetParam() << " free cell " << i << "," << j;
+        EXPECT_LE(sd, t) << name << " free cell " << i << "," << j;
       } else if (v == OccupancyGrid::kOccupied) {
         ++n_occupied;
         EXPECT_LE(std::min(std::abs(sd), sf.shadowEdgeDistance(sphereXY(c))), t)
-            << GetParam() << " occupied cell " << i << "," << j;
+            << name << " occupied cell " << i << "," << j;
       }
       // Free floor whose whole cell is hidden behind an obstacle: unknown.
-      if (sd < -t && cv::norm(c) < 4.0) {
+      if (sd < -t && cv::norm(c) < reach) {
         bool all_hidden = true;
         for (const cv::Point2d& d : {cv::Point2d(0, 0), cv::Point2d(-0.5, -0.5), cv::Point2d(0.5, -0.5),
                                      cv::Point2d(-0.5, 0.5), cv::Point2d(0.5, 0.5)})
           all_hidden = all_hidden && sf.hidden(sphereXY(c + d * r));
         if (all_hidden) {
           ++n_shadow;
-          EXPECT_EQ(v, OccupancyGrid::kUnknown) << GetParam() << " hidden cell " << i << "," << j;
+          EXPECT_EQ(v, OccupancyGrid::kUnknown) << name << " hidden cell " << i << "," << j;
         }
       }
     }
   EXPECT_GT(n_free, 1000);
   EXPECT_GT(n_occupied, 100);
-  if (!sf.obstacles.empty()) EXPECT_GT(n_shadow, 20);
+  if (scene_case.shadows) EXPECT_GT(n_shadow, 20);
   // Along each ray from the robot, the first point off the free floor is
   // the foot of an obstacle (or of a wall, or the floor's edge): an
-  // occupied cell lies within the tolerance of it.
+  // occupied cell lies within the tolerance of it, where the camera sees
+  // it and nothing of the robot's body is in the way.
+  const cv::Mat footprint = cam.footprintMask();
   int rays = 0;
   for (int k = 0; k < 360; ++k) {
     const cv::Point2d d(std::cos(k * CV_PI / 180), std::sin(k * CV_PI / 180));
-    double rho = 0.6;  // beyond the footprint
-    while (rho < 5.0 && sf.sdFree(sphereXY(d * rho)) < 0) rho += 0.002;
+    bool leaving = true, blocked = false;  // still in the footprint about the robot; the body in the way
+    double rho = 0.0;
+    cv::Vec2d u;
+    for (; rho < reach; rho += r / 25) {
+      if (!robotToPixel(cam, floor, {d.x * rho, d.y * rho}, u)) break;
+      const int px = cvRound(u[0]), py = cvRound(u[1]);
+      const bool foot_px = px >= 0 && py >= 0 && px < footprint.cols && py < footprint.rows && footprint.at<uchar>(py, px);
+      if (foot_px) {
+        if (!leaving) blocked = true;
+        if (blocked) break;
+        continue;
+      }
+      leaving = false;
+      if (sf.sdFree(sphereXY(d * rho)) >= 0) break;
+    }
     const cv::Point2d foot = d * rho;
     int row, col;
-    cv::Vec2d u;
-    if (rho >= 5.0 || !g.cellOf(foot, row, col) || pixelSize(cam, floor, {foot.x, foot.y}) > 2 * r ||
-        !robotToPixel(cam, floor, {foot.x, foot.y}, u) || cam.radius({u[0], u[1]}) > cam.effectiveRimRadius() - 2.0)
+    if (blocked || leaving || rho >= reach || !g.cellOf(foot, row, col) ||
+        pixelSize(cam, floor, {foot.x, foot.y}) > 2 * r || !robotToPixel(cam, floor, {foot.x, foot.y}, u) ||
+        cam.radius({u[0], u[1]}) > cam.effectiveRimRadius() - 2.0)
       continue;
     ++rays;
     const double t = tolerance(foot) + r / std::sqrt(2.0);
@@ -370,14 +439,43 @@ TEST_P(OccupancyOfLabel, AgreesWithTheSceneFloor) {
     for (int i = 0; i < g.cells.rows && !found; ++i)
       for (int j = 0; j < g.cells.cols && !found; ++j)
         found = cell(g, i, j) == OccupancyGrid::kOccupied && cv::norm(g.cellCentre(i, j) - foot) <= t;
-    EXPECT_TRUE(found) << GetParam() << " no occupied cell near the foot " << foot << " at " << k << " deg";
+    EXPECT_TRUE(found) << name << " no occupied cell near the foot " << foot << " at " << k << " deg";
   }
-  EXPECT_GT(rays, 180);
+  EXPECT_GT(rays, 90);
+  // With the footprint free (the default), the cells that change are the
+  // footprint's: unknown before, free now, the robot's own among them.
+  options.footprint = OccupancyGrid::kFree;
+  const OccupancyGrid with_footprint = occupancyGrid(label, cam, floor, options);
+  int changed = 0;
+  for (int i = 0; i < g.cells.rows; ++i)
+    for (int j = 0; j < g.cells.cols; ++j)
+      if (cell(g, i, j) != cell(with_footprint, i, j)) {
+        ++changed;
+        EXPECT_EQ(cell(g, i, j), OccupancyGrid::kUnknown);
+        EXPECT_EQ(cell(with_footprint, i, j), OccupancyGrid::kFree);
+      }
+  int r0, c0;
+  ASSERT_TRUE(g.cellOf({0.0, 0.0}, r0, c0));
+  EXPECT_EQ(cell(g, r0, c0), OccupancyGrid::kUnknown);
+  EXPECT_EQ(cell(with_footprint, r0, c0), OccupancyGrid::kFree);
+  EXPECT_GT(changed, 0);
 }
 
-INSTANTIATE_TEST_SUITE_P(Scenes, OccupancyOfLabel,
-                         ::testing::Values("corridor_indoor_hyperbolic", "crossroads_outdoor_parabolic",
-                                           "obstacles_indoor_parabolic", "obstacles_outdoor_hyperbolic"));
+INSTANTIATE_TEST_SUITE_P(
+    Scenes, OccupancyOfLabel,
+    ::testing::Values(LabelScene{"corridor_indoor_hyperbolic", 0.05, false, false},
+                      LabelScene{"crossroads_outdoor_parabolic", 0.05, false, false},
+                      LabelScene{"obstacles_indoor_parabolic", 0.05, false, true},
+                      LabelScene{"obstacles_outdoor_hyperbolic", 0.05, false, true},
+                      // with the robot's body: an AGV's chassis, mast and cables; a car's roof and bonnet
+                      // (the trees are beyond the road's verges); a table-top robot's rig
+                      LabelScene{"evaluation/factory_agv_body", 0.05, true, true},
+                      LabelScene{"evaluation/vehicle_body_road", 0.1, true, false},
+                      LabelScene{"evaluation/tabletop_felt_grey", 0.01, true, true}),
+    [](const ::testing::TestParamInfo<LabelScene>& info) {
+      std::string n = info.param.path;
+      return n.substr(n.find_last_of('/') + 1);
+    });
 
 TEST(OccupancyFiles, MapServerBytes) {
   // A 3 x 2 grid written as map_server reads it: the PGM's first row is
@@ -453,7 +551,6 @@ TEST(Occupancy, BadInputIsRefused) {
   EXPECT_THROW(occupancyGrid(mask, cam, floor, {0.05, {20000, 10}}), InvalidArgument);
   EXPECT_THROW(occupancyGrid(cv::Mat(10, 10, CV_8U), cam, floor), DataError);
   EXPECT_THROW(occupancyGrid(cv::Mat(cam.imageSize(), CV_8UC3), cam, floor), DataError);
-  EXPECT_THROW(occupancyGrid(mask, cam, floor, {}, cv::Mat(10, 10, CV_8U)), DataError);
   FloorPlane no_height = floor;
   no_height.height = 0.0;
   EXPECT_THROW(occupancyGrid(mask, cam, no_height), InvalidArgument);

@@ -26,12 +26,12 @@ enum class Seen {
   Unseen      // beyond the rim, the horizon or the floor's radius, outside the image
 };
 
-cv::Mat checkedMask(cv::InputArray in, const UnifiedCamera& camera, const char* name) {
+cv::Mat checkedMask(cv::InputArray in, const UnifiedCamera& camera) {
   const cv::Mat m = in.getMat();
   if (m.empty() || m.type() != CV_8U)
-    throw DataError(name, "", std::string("the ") + name + " must be an 8-bit single-channel image");
+    throw DataError("mask", "", "the free-space mask must be an 8-bit single-channel image");
   if (m.size() != camera.imageSize())
-    throw DataError(name, "", "the " + std::string(name) + " is " + std::to_string(m.cols) + "x" +
+    throw DataError("mask", "", "the free-space mask is " + std::to_string(m.cols) + "x" +
                                   std::to_string(m.rows) + " but the calibration is " +
                                   std::to_string(camera.imageSize().width) + "x" +
                                   std::to_string(camera.imageSize().height));
@@ -131,7 +131,7 @@ int OccupancyGrid::count(signed char value) const {
 }
 
 OccupancyGrid occupancyGrid(cv::InputArray free_mask, const UnifiedCamera& camera, const FloorPlane& floor,
-                            const OccupancyOptions& options, cv::InputArray body_mask) {
+                            const OccupancyOptions& options) {
   const double r = options.resolution;
   if (!(r > 0.0) || !std::isfinite(r))
     throw InvalidArgument("occupancy grid: the resolution must be > 0 m, not " + number(r));
@@ -139,9 +139,11 @@ OccupancyGrid occupancyGrid(cv::InputArray free_mask, const UnifiedCamera& camer
   if (size.width < 1 || size.height < 1 || size.width > kMaxCellsPerSide || size.height > kMaxCellsPerSide)
     throw InvalidArgument("occupancy grid: the size must be 1 to " + std::to_string(kMaxCellsPerSide) +
                           " cells a side, not " + std::to_string(size.width) + "x" + std::to_string(size.height));
+  if (options.footprint != OccupancyGrid::kFree && options.footprint != OccupancyGrid::kUnknown)
+    throw InvalidArgument("occupancy grid: the footprint must be free (0) or unknown (-1)");
   if (!(floor.height > 0.0)) throw InvalidArgument("occupancy grid: the floor height must be > 0 m");
-  const cv::Mat mask = checkedMask(free_mask, camera, "mask");
-  const cv::Mat body = body_mask.empty() ? cv::Mat() : checkedMask(body_mask, camera, "body mask");
+  const cv::Mat mask = checkedMask(free_mask, camera);
+  const cv::Mat body = camera.parameters().body_mask;  // validated by the camera: CV_8U of its size, or empty
 
   OccupancyGrid grid;
   grid.resolution = r;
@@ -149,7 +151,10 @@ OccupancyGrid occupancyGrid(cv::InputArray free_mask, const UnifiedCamera& camer
   grid.cells.create(size, CV_8S);
   const double x0 = grid.origin.x, x1 = -x0, y0 = grid.origin.y, y1 = -y0;
 
-  cv::Mat seen_free = cv::Mat::zeros(size, CV_8U), seen_foot = cv::Mat::zeros(size, CV_8U);
+  // Per cell: a ray saw free floor, a ray crossed the footprint, a ray met
+  // the foot of an obstacle.
+  cv::Mat seen = cv::Mat::zeros(size, CV_8U), footprint = cv::Mat::zeros(size, CV_8U),
+          foot = cv::Mat::zeros(size, CV_8U);
   const auto mark = [&](cv::Mat& flags, double x, double y) {
     int row, col;
     if (grid.cellOf({x, y}, row, col)) flags.at<uchar>(row, col) = 1;
@@ -183,7 +188,8 @@ OccupancyGrid occupancyGrid(cv::InputArray free_mask, const UnifiedCamera& camer
       }
       bool stop = false;
       if (s == Seen::Footprint && !in_footprint) stop = true;  // the body hides the floor: unknown
-      else if (s == Seen::Footprint || s == Seen::Free) mark(seen_free, rho * d[0], rho * d[1]);
+      else if (s == Seen::Footprint) mark(footprint, rho * d[0], rho * d[1]);
+      else if (s == Seen::Free) mark(seen, rho * d[0], rho * d[1]);
       else stop = true;
       if (s != Seen::Footprint) in_footprint = false;
       if (stop) {
@@ -196,7 +202,7 @@ OccupancyGrid occupancyGrid(cv::InputArray free_mask, const UnifiedCamera& camer
             const Seen sm = rays.at(mid * d[0], mid * d[1], um);
             (sm == Seen::Free || sm == Seen::Footprint ? lo : hi) = mid;
           }
-          mark(seen_foot, hi * d[0], hi * d[1]);
+          mark(foot, hi * d[0], hi * d[1]);
         }
         break;
       }
@@ -208,8 +214,9 @@ OccupancyGrid occupancyGrid(cv::InputArray free_mask, const UnifiedCamera& camer
   }
   for (int i = 0; i < size.height; ++i)
     for (int j = 0; j < size.width; ++j)
-      grid.cells.at<signed char>(i, j) = seen_foot.at<uchar>(i, j)   ? OccupancyGrid::kOccupied
-                                         : seen_free.at<uchar>(i, j) ? OccupancyGrid::kFree
+      grid.cells.at<signed char>(i, j) = foot.at<uchar>(i, j)        ? OccupancyGrid::kOccupied
+                                         : seen.at<uchar>(i, j)      ? OccupancyGrid::kFree
+                                         : footprint.at<uchar>(i, j) ? options.footprint
                                                                      : OccupancyGrid::kUnknown;
   return grid;
 }

@@ -19,15 +19,18 @@
 // other rays see free floor in it; otherwise a cell any ray sees free is
 // free.
 //
-// The robot's footprint: the floor hidden by the central blind spot and by
-// the robot's body (`body_mask`, the pixels that see the robot itself) is
-// FREE along each ray until the ray first reaches floor the camera sees.
+// The robot's footprint (UnifiedCamera::footprintMask): the floor hidden by
+// the central blind spot and by the robot's body (the camera's body_mask,
+// the pixels that see the robot itself), along each ray until the ray first
+// reaches floor the camera sees, is FREE by default
+// (OccupancyOptions::footprint).
 // The robot stands there, so nothing else does: marking it occupied would
 // put the robot in collision with itself, and marking it unknown would make
 // a planner that refuses unknown cells refuse to start from the robot. It is
 // not an obstacle either: a ray's first seen point, not the footprint's
-// edge, is where an obstacle can start. Body pixels met after seen floor
-// hide the floor and are unknown.
+// edge, is where an obstacle can start. Where the body hides more floor than
+// the robot stands on, kUnknown is the cautious choice. Body pixels met
+// after seen floor (struts, cables) hide the floor behind them: unknown.
 #pragma once
 
 #include <catageo/camera.hpp>
@@ -38,12 +41,6 @@
 #include <string>
 
 namespace catageo {
-
-/// The size and resolution of an occupancy grid.
-struct OccupancyOptions {
-  double resolution = 0.05;  ///< cell side [m], > 0
-  cv::Size size{200, 200};   ///< cells: width along the robot's x, height along its y
-};
 
 /// An occupancy grid in the robot frame, robot at its centre, laid out as
 /// nav_msgs/OccupancyGrid: cell (row i, column j) covers
@@ -65,15 +62,25 @@ struct CATAGEO_EXPORT OccupancyGrid {
   int count(signed char value) const;
 };
 
+/// The size and resolution of an occupancy grid, and what its footprint is.
+struct OccupancyOptions {
+  double resolution = 0.05;  ///< cell side [m], > 0
+  cv::Size size{200, 200};   ///< cells: width along the robot's x, height along its y
+  /// The value of footprint cells that no ray sees: OccupancyGrid::kFree
+  /// (the default, see above) or kUnknown, for a body that hides more floor
+  /// than the robot stands on (a camera on a car's roof hides the road
+  /// beside the car).
+  signed char footprint = OccupancyGrid::kFree;
+};
+
 /// The occupancy grid of a free-space mask (CV_8U, the calibration's size,
-/// non-zero = free) seen by `camera` over `floor`; `body_mask` (optional,
-/// CV_8U of the same size) marks the pixels that see the robot's body.
-/// Rays go out to the grid's edge or floor.max_radius, whichever is nearer.
-/// Throws InvalidArgument for a bad resolution or size (at most 16384 cells
-/// a side), and DataError for masks of the wrong type or size.
+/// non-zero = free) seen by `camera` over `floor`; the camera's body mask,
+/// if it has one, is part of the footprint. Rays go out to the grid's edge
+/// or floor.max_radius, whichever is nearer. Throws InvalidArgument for a
+/// bad resolution or size (at most 16384 cells a side), and DataError for
+/// a mask of the wrong type or size.
 CATAGEO_EXPORT OccupancyGrid occupancyGrid(cv::InputArray free_mask, const UnifiedCamera& camera,
-                                           const FloorPlane& floor, const OccupancyOptions& options = {},
-                                           cv::InputArray body_mask = cv::noArray());
+                                           const FloorPlane& floor, const OccupancyOptions& options = {});
 
 /// The map_server image of a grid: a binary PGM (P5), its first row the
 /// grid's last (map_server puts the image's lower-left corner at `origin`);
