@@ -335,6 +335,8 @@ struct LabelScene {
   bool shadows;       // free floor lies hidden behind obstacles
 };
 
+void PrintTo(const LabelScene& s, std::ostream* os) { *os << s.path; }
+
 class OccupancyOfLabel : public ::testing::TestWithParam<LabelScene> {};
 
 TEST_P(OccupancyOfLabel, AgreesWithTheSceneFloor) {
