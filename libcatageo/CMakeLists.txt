@@ -11,6 +11,7 @@ add_library(catageo SHARED
   src/freespace.cpp
   src/freespace_cues.cpp
   src/planning.cpp
+  src/navigator.cpp
   src/views.cpp
   src/occupancy.cpp
   src/io.cpp
