@@ -35,6 +35,7 @@ pybind11_add_module(catageo_python MODULE NO_EXTRAS
   src/freespace.cpp
   src/planning.cpp
   src/views.cpp
+  src/occupancy.cpp
   src/io.cpp
 )
 target_link_libraries(catageo_python PRIVATE catageo::catageo)

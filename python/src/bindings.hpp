@@ -19,6 +19,7 @@ void bindEikonal(pybind11::module_& m);
 void bindFreeSpace(pybind11::module_& m);
 void bindPlanning(pybind11::module_& m);
 void bindViews(pybind11::module_& m);
+void bindOccupancy(pybind11::module_& m);
 void bindIo(pybind11::module_& m);
 
 }  // namespace catageo::python

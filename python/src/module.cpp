@@ -21,5 +21,6 @@ PYBIND11_MODULE(_catageo, m) {
   bindFreeSpace(m);
   bindPlanning(m);
   bindViews(m);
+  bindOccupancy(m);
   bindIo(m);
 }

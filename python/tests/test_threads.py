@@ -1,5 +1,6 @@
 # SPDX-License-Identifier: GPL-3.0-or-later
-"""The GIL is released in meshing, solving, free space and planning.
+"""The GIL is released in meshing, solving, free space, planning, views and
+occupancy grids.
 
 The proof is deterministic. With forced GIL switches turned off (a switch
 interval of 100 s), a thread that holds the GIL keeps it until it gives it
@@ -136,6 +137,16 @@ def test_planning_releases_the_gil(camera, label):
     assert np.hypot(*(again.pixels[-1] - path.pixels[-1])) < 1.0
     space = assert_releases_the_gil(lambda: catageo.FreeSpaceMesh(label, camera, fine))
     assert space.mesh.vertex_count > 10000
+
+
+def test_views_and_occupancy_release_the_gil(camera, label):
+    view = catageo.ViewOptions(projection=catageo.ViewProjection.lonlat, size=(2000, 600), fov=360)
+    mx, _ = assert_releases_the_gil(lambda: catageo.view_maps(camera, view))
+    assert (mx >= 0).mean() > 0.9
+    floor = catageo.FloorPlane.of(camera)
+    grid = assert_releases_the_gil(lambda: catageo.occupancy_grid(label, camera, floor, resolution=0.01,
+                                                                  size=(800, 800)))
+    assert grid.count(catageo.OccupancyGrid.OCCUPIED) > 100
 
 
 def test_two_threads_take_clearly_less_than_twice_one_solve(camera, grid):
