@@ -3,6 +3,7 @@ add_library(catageo SHARED
   src/error.cpp
   src/camera.cpp
   src/calibration.cpp
+  src/mirror_fit.cpp
   src/metric.cpp
   src/mesh.cpp
   src/mesh_cdt.cpp
@@ -16,6 +17,7 @@ add_library(catageo SHARED
   src/occupancy.cpp
   src/io.cpp
   src/image_header.cpp
+  src/decode_guard.cpp
 )
 add_library(catageo::catageo ALIAS catageo)
 
@@ -36,6 +38,8 @@ target_include_directories(catageo
 target_link_libraries(catageo
   PUBLIC opencv_core
   PRIVATE opencv_imgproc opencv_imgcodecs CGAL::CGAL Eigen3::Eigen yaml-cpp pugixml::pugixml)
+# The public headers need C++17 (std::optional): consumers get it from the target.
+target_compile_features(catageo PUBLIC cxx_std_17)
 target_compile_options(catageo PRIVATE
   $<$<CXX_COMPILER_ID:GNU,Clang>:-Wall -Wextra -Wpedantic>)
 set_target_properties(catageo PROPERTIES
@@ -66,6 +70,10 @@ install(FILES
   ${CMAKE_CURRENT_BINARY_DIR}/catageoConfig.cmake
   ${CMAKE_CURRENT_BINARY_DIR}/catageoConfigVersion.cmake
   DESTINATION ${CATAGEO_CMAKE_DIR} COMPONENT development)
+# The build tree is a package too, before anything is installed:
+# find_package(catageo) with catageo_DIR=<build>/libcatageo finds the same
+# config and version files beside targets that point into the build tree.
+export(EXPORT catageoTargets NAMESPACE catageo:: FILE ${CMAKE_CURRENT_BINARY_DIR}/catageoTargets.cmake)
 
 configure_file(${PROJECT_SOURCE_DIR}/cmake/catageo.pc.in
   ${CMAKE_CURRENT_BINARY_DIR}/catageo.pc @ONLY)

@@ -75,9 +75,18 @@ TEST_F(Cli, GreySixteenBitAndAlphaImagesAreAccepted) {
 TEST_F(Cli, InterruptLeavesNoPartialOutput) {
   // SIGINT in the middle of a run: the process ends as the signal does and
   // leaves no temporary file behind (finished outputs may stay; they are
-  // complete).
+  // complete). The signal goes once the first frame's outputs exist, while
+  // twenty more frames remain: not after a fixed delay, which a fast or a
+  // loaded machine would miss.
   const std::string scene = kSamples + "/scenes/obstacles_indoor_parabolic";
-  const std::string cmd = kBinary + " run " + scene + ".png " + scene + ".png " + scene + ".png --calib " + scene +
+  fs::create_directories(path("in"));
+  std::string inputs;
+  for (int i = 0; i < 24; ++i) {
+    const std::string frame = path("in/f" + std::to_string(100 + i) + ".png");
+    fs::create_symlink(scene + ".png", frame);
+    inputs += " " + frame;
+  }
+  const std::string cmd = kBinary + " run" + inputs + " --calib " + scene +
                           ".yaml --start 558.8,190.9 --goal 213.0,276.2 -q --outdir " + path("out");
   const pid_t pid = ::fork();
   ASSERT_GE(pid, 0);
@@ -85,14 +94,27 @@ TEST_F(Cli, InterruptLeavesNoPartialOutput) {
     ::execl("/bin/sh", "sh", "-c", ("exec " + cmd).c_str(), static_cast<char*>(nullptr));
     ::_exit(127);
   }
-  std::this_thread::sleep_for(std::chrono::milliseconds(2500));
-  ::kill(pid, SIGINT);
+  const auto some_output = [&] {
+    std::error_code ec;
+    for (fs::recursive_directory_iterator it(path("out"), ec), end; !ec && it != end; it.increment(ec))
+      if (it->is_regular_file(ec) && it->path().filename().string().find(".tmp-") == std::string::npos) return true;
+    return false;
+  };
   int status = 0;
+  bool exited = false;
+  for (int waited_ms = 0; waited_ms < 120000 && !some_output(); waited_ms += 5)
+    if (::waitpid(pid, &status, WNOHANG) == pid) {
+      exited = true;
+      break;
+    } else {
+      std::this_thread::sleep_for(std::chrono::milliseconds(5));
+    }
+  ASSERT_FALSE(exited) << "run ended before its first output, status " << status;
+  ::kill(pid, SIGINT);
   ::waitpid(pid, &status, 0);
   EXPECT_TRUE(WIFSIGNALED(status) && WTERMSIG(status) == SIGINT) << "status " << status;
-  if (fs::exists(path("out")))
-    for (const auto& e : fs::recursive_directory_iterator(path("out")))
-      EXPECT_EQ(e.path().filename().string().find(".tmp-"), std::string::npos) << e.path();
+  for (const auto& e : fs::recursive_directory_iterator(path("out")))
+    EXPECT_EQ(e.path().filename().string().find(".tmp-"), std::string::npos) << e.path();
 }
 
 TEST_F(Cli, BadRequests) {
