@@ -68,7 +68,8 @@ void bindOccupancy(py::module_& m) {
       "occupied at the foot of an obstacle (the first seen non-free point of a ray), unknown behind\n"
       "it and where the floor is not seen. The blind spot and the camera's body mask are the robot's\n"
       "footprint (free by default). Options as an OccupancyOptions or its fields' keywords\n"
-      "(resolution=..., size=...). Releases the GIL.");
+      "(resolution=..., size=...). InvalidArgument for a bad resolution or size (at most 16384\n"
+      "cells a side), DataError for a mask of another size than the calibration's. Releases the GIL.");
   m.def(
       "occupancy_pgm", [](const OccupancyGrid& g) { return py::bytes(occupancyPgm(g)); }, py::arg("grid"),
       "The map_server image of a grid: binary PGM bytes, its first row the grid's last; 254 free,\n"
