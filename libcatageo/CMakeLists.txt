@@ -14,6 +14,7 @@ add_library(catageo SHARED
   src/planning.cpp
   src/navigator.cpp
   src/views.cpp
+  src/occupancy.cpp
   src/io.cpp
   src/image_header.cpp
   src/decode_guard.cpp

@@ -36,6 +36,7 @@ pybind11_add_module(catageo_python MODULE NO_EXTRAS
   src/planning.cpp
   src/navigator.cpp
   src/views.cpp
+  src/occupancy.cpp
   src/io.cpp
 )
 target_link_libraries(catageo_python PRIVATE catageo::catageo)

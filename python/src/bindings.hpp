@@ -20,6 +20,7 @@ void bindFreeSpace(pybind11::module_& m);
 void bindPlanning(pybind11::module_& m);
 void bindNavigator(pybind11::module_& m);
 void bindViews(pybind11::module_& m);
+void bindOccupancy(pybind11::module_& m);
 void bindIo(pybind11::module_& m);
 
 }  // namespace catageo::python

@@ -22,5 +22,6 @@ PYBIND11_MODULE(_catageo, m) {
   bindPlanning(m);
   bindNavigator(m);
   bindViews(m);
+  bindOccupancy(m);
   bindIo(m);
 }
