@@ -250,3 +250,124 @@ TEST(Calibration, TheDegenerateParametersOfTheCorpusAreRefusedFromTheirText) {
   msg = dataErrorOf([&] { parseCalibration(omnidir, "o.yaml"); });
   EXPECT_NE(msg.find("field 'camera_matrix': a pixel at the principal point spans"), std::string::npos) << msg;
 }
+
+namespace {
+
+// A scratch folder, removed at the end of the test.
+struct Scratch {
+  std::filesystem::path dir;
+  explicit Scratch(const std::string& name)
+      : dir(std::filesystem::temp_directory_path() / ("catageo_" + name + "_" + std::to_string(::getpid()))) {
+    std::filesystem::remove_all(dir);
+    std::filesystem::create_directories(dir / "masks");
+  }
+  ~Scratch() { std::filesystem::remove_all(dir); }
+  std::string operator/(const std::string& name) const { return (dir / name).string(); }
+};
+
+const std::string kOwn800x600 = "model: unified\nimage_width: 800\nimage_height: 600\nxi: 1\nfx: 240\nfy: 240\n"
+                                "cx: 399.5\ncy: 299.5\nblind_radius: 20\nrim_radius: 280\nfloor_height: 0.3\n";
+
+// A body: a bar across the view, as an 8-bit mask of 800x600.
+cv::Mat barMask() {
+  cv::Mat m(600, 800, CV_8U, cv::Scalar(0));
+  m(cv::Rect(390, 100, 20, 400)).setTo(200);
+  return m;
+}
+
+}  // namespace
+
+TEST(Calibration, TheBodyMaskIsReadFromTheCalibrationsFolder) {
+  const std::string scenes = std::string(CATAGEO_SAMPLE_DATA) + "/scenes/tuning/";
+  const UnifiedCamera cam = readCalibration(scenes + "tabletop_mat_body.yaml");
+  const CameraParameters& p = cam.parameters();
+  ASSERT_TRUE(cam.hasBodyMask());
+  EXPECT_EQ(p.body_mask_file, scenes + "tabletop_mat_body_body.png");
+  const cv::Mat truth = cv::imread(scenes + "tabletop_mat_body_body.png", cv::IMREAD_GRAYSCALE) != 0;
+  EXPECT_EQ(cv::countNonZero(p.body_mask != truth), 0);
+  EXPECT_GT(cv::countNonZero(p.body_mask), 1000);
+  // The footprint is the blind spot and the body: a body pixel far from the
+  // blind spot is in it.
+  cv::Point far;
+  double best = 0;
+  for (int y = 0; y < truth.rows; ++y)
+    for (int x = 0; x < truth.cols; ++x)
+      if (truth.at<uchar>(y, x) && std::hypot(x - p.cx, y - p.cy) > best) best = std::hypot(x - p.cx, y - p.cy), far = {x, y};
+  ASSERT_GT(best, p.blind_radius + 5);
+  EXPECT_EQ(cam.footprintMask().at<uchar>(far), 255);
+}
+
+TEST(Calibration, BodyMaskAndForwardAngleSurviveWritingAnywhere) {
+  const Scratch s("body_rt");
+  ASSERT_TRUE(cv::imwrite(s / "masks/body.png", barMask()));
+  const std::string text = kOwn800x600 + "forward_angle: 30.5\nbody_mask: masks/body.png\n";
+  writeFileAtomically(s / "c.yaml", text);
+  const UnifiedCamera cam = readCalibration(s / "c.yaml");
+  EXPECT_EQ(cam.parameters().forward_angle, 30.5);
+  EXPECT_EQ(cam.parameters().body_mask_file, s / "masks/body.png");
+  EXPECT_EQ(cv::countNonZero(cam.parameters().body_mask), 20 * 400);
+  // Written beside it: the mask relative to the new file; elsewhere: its
+  // absolute path. Both read back to the same camera.
+  std::filesystem::create_directories(s.dir / "elsewhere");
+  for (const std::string out : {s / "again.yaml", s / "elsewhere/c.yaml"}) {
+    writeCalibration(out, cam);
+    const std::string written = readFile(out);
+    const bool beside = out == s / "again.yaml";
+    const std::string ref = beside ? "masks/body.png" : std::filesystem::absolute(s / "masks/body.png").string();
+    EXPECT_NE(written.find("body_mask: \"" + ref + "\"\n"), std::string::npos) << written;
+    const CameraParameters b = readCalibration(out).parameters();
+    EXPECT_EQ(b.forward_angle, 30.5);
+    EXPECT_EQ(cv::countNonZero(b.body_mask != cam.parameters().body_mask), 0) << out;
+    EXPECT_EQ(std::filesystem::absolute(b.body_mask_file).lexically_normal(),
+              std::filesystem::absolute(s / "masks/body.png").lexically_normal());
+  }
+  // Without a body, no body_mask key; a body without a file cannot be written.
+  EXPECT_EQ(formatCalibration(readCalibration(kData + "/hyperbolic.yaml")).find("body_mask"), std::string::npos);
+  CameraParameters p = cam.parameters();
+  p.body_mask_file.clear();
+  EXPECT_THROW(formatCalibration(UnifiedCamera(p)), InvalidArgument);
+}
+
+TEST(Calibration, ABodyMaskInTextIsReadFromTheCurrentDirectory) {
+  const Scratch s("body_cwd");
+  ASSERT_TRUE(cv::imwrite(s / "masks/body.png", barMask()));
+  const auto before = std::filesystem::current_path();
+  std::filesystem::current_path(s.dir);
+  std::string message;
+  cv::Mat body;
+  try {
+    const UnifiedCamera cam = parseCalibration(kOwn800x600 + "body_mask: masks/body.png\n", "text");
+    body = cam.parameters().body_mask;
+    // formatCalibration writes the path as it was resolved: parsed from the
+    // same directory, it is the same camera.
+    body = parseCalibration(formatCalibration(cam), "again").parameters().body_mask;
+  } catch (const Error& e) {
+    message = e.what();
+  }
+  std::filesystem::current_path(before);
+  EXPECT_EQ(message, "");
+  EXPECT_EQ(cv::countNonZero(body), 20 * 400);
+}
+
+TEST(Calibration, ABadBodyMaskNamesTheCalibrationAndTheKey) {
+  const Scratch s("body_bad");
+  writeFileAtomically(s / "masks/text.png", "not an image");
+  ASSERT_TRUE(cv::imwrite(s / "masks/small.png", cv::Mat(60, 80, CV_8U, cv::Scalar(255))));
+  ASSERT_TRUE(cv::imwrite(s / "masks/colour.png", cv::Mat(600, 800, CV_8UC3, cv::Scalar(0, 128, 255))));
+  struct Case {
+    std::string value, words;
+  };
+  for (const Case& c : {Case{"masks/none.png", "masks/none.png"}, Case{"masks/text.png", "text.png"},
+                        Case{"masks/small.png", "80x60"}, Case{"masks/colour.png", "colour"},
+                        Case{"''", "must name an image file"}, Case{"5", "must be a string, got an integer"}}) {
+    writeFileAtomically(s / "c.yaml", kOwn800x600 + "body_mask: " + c.value + "\n");
+    const std::string msg = dataErrorOf([&] { readCalibration(s / "c.yaml"); });
+    EXPECT_EQ(msg.find(s / "c.yaml: field 'body_mask': "), 0u) << msg;
+    EXPECT_NE(msg.find(c.words), std::string::npos) << c.value << ": " << msg;
+    EXPECT_NE(msg.find("(line 12)"), std::string::npos) << msg;
+  }
+  for (const char* angle : {".nan", ".inf", "north"}) {
+    const std::string msg = dataErrorOf([&] { parseCalibration(kOwn800x600 + "forward_angle: " + angle + "\n", "a.yaml"); });
+    EXPECT_NE(msg.find("a.yaml: field 'forward_angle': must be"), std::string::npos) << msg;
+  }
+}

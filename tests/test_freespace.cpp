@@ -216,3 +216,24 @@ TEST(FreeSpace, GreyAndSixteenBitImagesWork) {
   EXPECT_GT(maskIoU(a.mask, b.mask, cam.domainMask()), 0.99);  // the same picture
   EXPECT_GT(maskIoU(g.mask, label, cam.domainMask()), 0.9);
 }
+
+TEST(FreeSpace, TheCalibrationsBodyMaskKeepsTheRobotOutOfTheFreeSpace) {
+  // The table-top robot's calibration names its body mask: read from the
+  // file, it keeps the chassis, rig and cables out of the free space, which
+  // the same camera without the body calls free.
+  const std::string base = kScenes + "tuning/tabletop_mat_body";
+  const UnifiedCamera with_body = readCalibration(base + ".yaml");
+  ASSERT_TRUE(with_body.hasBodyMask());
+  CameraParameters p = with_body.parameters();
+  p.body_mask.release();
+  p.body_mask_file.clear();
+  const UnifiedCamera without_body(p);
+  const cv::Mat image = cv::imread(base + ".png");
+  const cv::Mat body = cv::imread(base + "_body.png", cv::IMREAD_GRAYSCALE) != 0;
+  const cv::Mat outside_blind_spot = with_body.domainMask();
+  const cv::Mat seen_body = body & outside_blind_spot;
+  ASSERT_GT(cv::countNonZero(seen_body), 1000);
+  const FreeSpace a = extractFreeSpace(image, with_body), b = extractFreeSpace(image, without_body);
+  EXPECT_EQ(cv::countNonZero(a.mask & body), 0);
+  EXPECT_GT(cv::countNonZero(b.mask & seen_body), 0.25 * cv::countNonZero(seen_body));
+}

@@ -11,6 +11,7 @@
 #include <yaml-cpp/yaml.h>
 
 #include <algorithm>
+#include <filesystem>
 #include <iterator>
 
 #include <cctype>
@@ -384,7 +385,24 @@ void checkIntrinsics(const FieldReader& r, const CameraParameters& p) {
   if (!(p.fy > 0.0)) r.fail("fy", "singular camera matrix: fy must be > 0 (got " + num(p.fy) + ")");
 }
 
-CameraParameters readCatageo(const FieldReader& r) {
+// The body mask named by the calibration's body_mask key: relative to
+// `base` (the calibration file's folder; "" = the current directory) or
+// absolute, an 8-bit image of the camera image's size. Any failure names
+// the calibration and the key.
+void readBodyMask(const FieldReader& r, const std::string& base, CameraParameters& p) {
+  const std::string name = r.text("body_mask");
+  if (name.empty()) r.fail("body_mask", "must name an image file (got an empty string)");
+  const std::filesystem::path file(name);
+  const std::string resolved = file.is_absolute() || base.empty() ? name : (std::filesystem::path(base) / file).string();
+  try {
+    p.body_mask = readMask(resolved, p.image_size);
+  } catch (const Error& e) {
+    r.fail("body_mask", std::string("the body mask cannot be used: ") + e.what());
+  }
+  p.body_mask_file = resolved;
+}
+
+CameraParameters readCatageo(const FieldReader& r, const std::string& base) {
   const std::string model = r.text("model");
   if (model != "unified") r.fail("model", "must be 'unified' (got '" + model + "')");
   CameraParameters p;
@@ -402,6 +420,7 @@ CameraParameters readCatageo(const FieldReader& r) {
   p.blind_radius = r.number("blind_radius", 0.0);
   p.rim_radius = r.number("rim_radius", 0.0);
   p.floor_height = r.number("floor_height", 0.0);
+  p.forward_angle = r.number("forward_angle", 0.0);
   checkIntrinsics(r, p);
   if (p.blind_radius < 0.0) r.fail("blind_radius", "must be >= 0 (got " + num(p.blind_radius) + ")");
   if (p.rim_radius < 0.0) r.fail("rim_radius", "must be >= 0 (got " + num(p.rim_radius) + ")");
@@ -409,6 +428,7 @@ CameraParameters readCatageo(const FieldReader& r) {
     r.fail("blind_radius", "must be smaller than rim_radius (" + num(p.blind_radius) +
                                " >= " + num(p.rim_radius) + ")");
   if (p.floor_height < 0.0) r.fail("floor_height", "must be >= 0 m (got " + num(p.floor_height) + ")");
+  if (r.has("body_mask")) readBodyMask(r, base, p);
   return p;
 }
 
@@ -605,8 +625,13 @@ UnifiedCamera parseCalibration(const std::string& text, const std::string& sourc
   return parseCalibration(text, source, CalibrationOptions{}, format);
 }
 
-UnifiedCamera parseCalibration(const std::string& text, const std::string& source, const CalibrationOptions& options,
-                               CalibrationFormat* format) {
+namespace {
+
+// parseCalibration, with the folder that relative paths in the file (the
+// body mask) are relative to: the file's own, or "" (the current directory)
+// for text.
+UnifiedCamera parseIn(const std::string& text, const std::string& source, const CalibrationOptions& options,
+                      CalibrationFormat* format, const std::string& base) {
   const Value root = parseDocument(text, source);
   if (root.kind != Value::Kind::Map)
     throw DataError(source, "", "not a mapping of calibration fields");
@@ -616,7 +641,7 @@ UnifiedCamera parseCalibration(const std::string& text, const std::string& sourc
   FieldNames names;
   if (root.find("model")) {
     found = CalibrationFormat::Catageo;
-    p = readCatageo(FieldReader(source, root));
+    p = readCatageo(FieldReader(source, root), base);
     names = catageoNames();
   } else if (root.find("camera_matrix") || root.find("xi")) {
     found = CalibrationFormat::OpenCVOmnidir;
@@ -646,16 +671,8 @@ UnifiedCamera parseCalibration(const std::string& text, const std::string& sourc
   }
 }
 
-UnifiedCamera readCalibration(const std::string& path, CalibrationFormat* format) {
-  return readCalibration(path, CalibrationOptions{}, format);
-}
-
-UnifiedCamera readCalibration(const std::string& path, const CalibrationOptions& options, CalibrationFormat* format) {
-  return parseCalibration(detail::readBounded(path, kMaxCalibrationBytes, "a calibration file is never that large"),
-                          path, options, format);
-}
-
-std::string formatCalibration(const UnifiedCamera& camera) {
+// The camera in catageo's YAML, its body mask referred to as `body_mask_file`.
+std::string formatWith(const UnifiedCamera& camera, const std::string& body_mask_file) {
   const CameraParameters& p = camera.parameters();
   cv::FileStorage fs(".yaml", cv::FileStorage::WRITE | cv::FileStorage::MEMORY);
   fs.writeComment("libcatageo calibration: unified sphere model (docs/algorithm.md section 1)");
@@ -668,11 +685,49 @@ std::string formatCalibration(const UnifiedCamera& camera) {
      << p.distortion[3] << "]";
   fs << "blind_radius" << p.blind_radius << "rim_radius" << p.rim_radius;
   fs << "floor_height" << p.floor_height;
+  fs << "forward_angle" << p.forward_angle;
+  if (!p.body_mask.empty()) {
+    if (body_mask_file.empty())
+      throw InvalidArgument("formatCalibration: the camera has a body mask but no body_mask_file to refer to it by "
+                            "(save the mask and set body_mask_file)");
+    fs << "body_mask" << body_mask_file;
+  }
   return fs.releaseAndGetString();
 }
 
+}  // namespace
+
+UnifiedCamera parseCalibration(const std::string& text, const std::string& source, const CalibrationOptions& options,
+                               CalibrationFormat* format) {
+  return parseIn(text, source, options, format, "");
+}
+
+UnifiedCamera readCalibration(const std::string& path, CalibrationFormat* format) {
+  return readCalibration(path, CalibrationOptions{}, format);
+}
+
+UnifiedCamera readCalibration(const std::string& path, const CalibrationOptions& options, CalibrationFormat* format) {
+  return parseIn(detail::readBounded(path, kMaxCalibrationBytes, "a calibration file is never that large"), path,
+                 options, format, std::filesystem::path(path).parent_path().string());
+}
+
+std::string formatCalibration(const UnifiedCamera& camera) {
+  return formatWith(camera, camera.parameters().body_mask_file);
+}
+
 void writeCalibration(const std::string& path, const UnifiedCamera& camera, bool overwrite) {
-  writeFileAtomically(path, formatCalibration(camera), overwrite);
+  // The body mask as a path from the written file's folder: relative when
+  // the mask is in that folder or below it, else absolute.
+  std::string mask = camera.parameters().body_mask_file;
+  if (!mask.empty()) {
+    namespace fs = std::filesystem;
+    const fs::path file = fs::absolute(mask).lexically_normal();
+    const fs::path dir = fs::absolute(path).lexically_normal().parent_path();
+    const fs::path relative = file.lexically_relative(dir);
+    const bool below = !relative.empty() && *relative.begin() != "..";
+    mask = below ? relative.string() : file.string();
+  }
+  writeFileAtomically(path, formatWith(camera, mask), overwrite);
 }
 
 }  // namespace catageo

@@ -11,6 +11,9 @@
 //      distortion: [k1, k2, p1, p2]         # optional, zeros
 //      blind_radius: 48   rim_radius: 287   # optional, px about (cx, cy)
 //      floor_height: 0.70                   # optional, m
+//      forward_angle: 0                     # optional, degrees (camera.hpp)
+//      body_mask: robot_body.png            # optional: 8-bit, the image's size, non-zero = body;
+//                                           # relative to the file's folder, or absolute
 //  * OpenCV cv::omnidir calibration output (camera_matrix,
 //    distortion_coefficients, xi, image_width, image_height);
 //  * Kalibr camchain YAML (cam0: camera_model: omni, distortion_model:
@@ -52,14 +55,16 @@ CATAGEO_EXPORT UnifiedCamera readCalibration(const std::string& path,
 CATAGEO_EXPORT UnifiedCamera readCalibration(const std::string& path, const CalibrationOptions& options,
                                              CalibrationFormat* format = nullptr);
 
-/// The same from text; `source` names it in error messages.
+/// The same from text; `source` names it in error messages. A relative
+/// body_mask is read from the current directory.
 CATAGEO_EXPORT UnifiedCamera parseCalibration(const std::string& text, const std::string& source,
                                               CalibrationFormat* format = nullptr);
 CATAGEO_EXPORT UnifiedCamera parseCalibration(const std::string& text, const std::string& source,
                                               const CalibrationOptions& options,
                                               CalibrationFormat* format = nullptr);
 
-/// The camera in catageo's own YAML format.
+/// The camera in catageo's own YAML format; body_mask is written as
+/// body_mask_file (throws InvalidArgument for a body mask without one).
 CATAGEO_EXPORT std::string formatCalibration(const UnifiedCamera& camera);
 
 /// The mirror's circles as an image shows them: the rim (the mirror's outer
@@ -80,7 +85,9 @@ struct MirrorFit {
 /// Throws DataError when the image shows no circle it can trust.
 CATAGEO_EXPORT MirrorFit fitMirror(cv::InputArray image);
 
-/// Writes the camera in catageo's own format, atomically.
+/// Writes the camera in catageo's own format, atomically. The body mask is
+/// referred to from the written file's folder: relative when it lies in
+/// that folder or below, else by its absolute path.
 CATAGEO_EXPORT void writeCalibration(const std::string& path, const UnifiedCamera& camera,
                                      bool overwrite = true);
 

@@ -67,8 +67,11 @@ struct CameraParameters {
   /// cables, struts): CV_8U of image_size, non-zero = body; empty = none.
   /// Never free space; with the blind spot, the robot's footprint.
   cv::Mat body_mask;
-  /// Where body_mask was read from, as the calibration file wrote it (kept
-  /// when the calibration is written back).
+  /// Where body_mask was read from: the calibration's body_mask key
+  /// resolved from the calibration file's folder (from the current
+  /// directory for a calibration parsed from text), or as given when
+  /// absolute. formatCalibration writes it as it is, writeCalibration as a
+  /// path from the written file's folder.
   std::string body_mask_file;
 };
 
