@@ -56,7 +56,8 @@ TEST_F(Cli, RunWritesOnlyTheOutputsAskedFor) {
     stages.insert(k);
     EXPECT_GE(v.get<double>(), 0.0) << k;
   }
-  EXPECT_EQ(stages, (std::set<std::string>{"decode", "freespace", "plan_riemannian", "plan_euclidean", "write", "total"}))
+  EXPECT_EQ(stages,
+            (std::set<std::string>{"decode", "freespace", "mesh", "plan_riemannian", "plan_euclidean", "write", "total"}))
       << "no pictures were made";
   EXPECT_GT(rep["frames_per_second"].get<double>(), 0.0);
   EXPECT_EQ(rep["outputs"], nlohmann::json::array({"report"}));
@@ -64,8 +65,9 @@ TEST_F(Cli, RunWritesOnlyTheOutputsAskedFor) {
 
   r = run("run " + kSmallImage + kArgs + " --outdir pv --outputs paths,views -q");
   ASSERT_EQ(r.code, 0) << r.err;
-  EXPECT_EQ(filesIn(path("pv")), (std::set<std::string>{"path_riemannian.json", "path_euclidean.json", "birdseye.png",
-                                                         "birdseye_clearance.png", "panorama.png"}));
+  EXPECT_EQ(filesIn(path("pv")), (std::set<std::string>{"path_riemannian.json", "path_euclidean.json", "path_riemannian.csv",
+                                                         "path_euclidean.csv", "birdseye.png", "birdseye_clearance.png",
+                                                         "panorama.png"}));
   r = run("run " + kSmallImage + kArgs + " --outdir m --outputs maps -q");
   ASSERT_EQ(r.code, 0) << r.err;
   EXPECT_EQ(filesIn(path("m")),
@@ -227,7 +229,7 @@ TEST_F(Cli, FramesInParallelGiveTheSerialOutputs) {
       EXPECT_TRUE(readFile(e.path().string()) == readFile(other.string())) << rel;
     }
   }
-  EXPECT_EQ(files, 4u * 8u);
+  EXPECT_EQ(files, 4u * 10u);  // 6 maps, 2 paths' JSON and CSV
 }
 
 TEST_F(Cli, TheProgressBarShowsFramesPerSecond) {
@@ -241,4 +243,31 @@ TEST_F(Cli, TheProgressBarShowsFramesPerSecond) {
   EXPECT_EQ(run("run " + kSmallImage + " " + kSmallImage + kArgs + " --outdir out2 --outputs report").err.find("\r"),
             std::string::npos)
       << "no bar off a terminal";
+}
+
+TEST_F(Cli, ANavigatorKeptFromFrameToFrameGivesEachFrameItsOwnResult) {
+  // The same image before and after another: its outputs are those of a
+  // run of it alone, bit for bit (the state kept across frames is the
+  // camera's, not the frames').
+  fs::create_directories(path("in"));
+  const std::string corpus = std::string(CATAGEO_TEST_DATA) + "/../fuzz/corpus/run_image/";
+  fs::copy_file(kSmallImage, path("in/a.png"));
+  fs::copy_file(corpus + "hall.jpg", path("in/b.jpg"));
+  fs::copy_file(kSmallImage, path("in/c.png"));
+  ASSERT_EQ(run("run in" + kArgs + " --outdir many --outputs report,paths,maps -q").code, 0);
+  ASSERT_EQ(run("run " + kSmallImage + kArgs + " --outdir alone --outputs report,paths,maps -q").code, 0);
+  EXPECT_FALSE(readFile(path("many/a/mask.png")) == readFile(path("many/b/mask.png"))) << "the frames differ";
+  for (const char* frame : {"a", "c"}) {
+    for (const std::string f : {"mask.png", "colour_distance.tiff", "clearance_riemannian.tiff", "potential_euclidean.tiff",
+                                "path_riemannian.csv"})
+      EXPECT_TRUE(readFile(path("many/") + frame + "/" + f) == readFile(path("alone/" + f))) << frame << " " << f;
+    nlohmann::json x = nlohmann::json::parse(readFile(path("many/") + frame + "/path_riemannian.json"));
+    nlohmann::json y = nlohmann::json::parse(readFile(path("alone/path_riemannian.json")));
+    x.erase("seconds"), y.erase("seconds");
+    EXPECT_TRUE(x == y) << frame;
+    nlohmann::json r = reportOf(path("many"))["frames"][frame[0] == 'a' ? 0 : 2];
+    nlohmann::json s = reportOf(path("alone"))["frames"][0];
+    for (nlohmann::json* e : {&r, &s}) e->erase("input"), e->erase("outdir");
+    EXPECT_EQ(withoutTimes(r), withoutTimes(s)) << frame;
+  }
 }

@@ -25,17 +25,24 @@ void addCommonOptions(CLI::App& app, Common& common) {
   app.add_flag("-v,--verbose", common.verbose, "Say what each step did on stderr (repeat for more)");
 }
 
-void addCalibrationOptions(CLI::App& app, CalibrationArgs& args) {
-  app.add_option("--calib", args.path, "Calibration file (catageo, OpenCV omnidir or Kalibr)")->required();
+void addCalibrationOptions(CLI::App& app, CalibrationArgs& args, bool required) {
+  app.add_option("--calib", args.path, "Calibration file (catageo, OpenCV omnidir or Kalibr)")->required(required);
   app.add_option("--camera", args.camera, "The camera of a Kalibr camchain with several (cam0, cam1, ...)");
 }
 
 UnifiedCamera loadCamera(const CalibrationArgs& args, const Common& common, const std::string& sub,
-                         CalibrationFormat* format) {
+                         CalibrationFormat* format, bool warn_radii) {
   CalibrationFormat f{};
   const UnifiedCamera cam = readCalibration(args.path, CalibrationOptions{args.camera}, &f);
   if (format) *format = f;
   const CameraParameters& p = cam.parameters();
+  if (warn_radii && f != CalibrationFormat::Catageo)
+    warn(common, sub,
+         args.path + ": blind_radius and rim_radius are unset (" +
+             (f == CalibrationFormat::Kalibr ? "a Kalibr" : "an OpenCV omnidir") +
+             " calibration carries none): no blind spot, and the rim is the largest circle in the image; set them "
+             "with 'catageo camera --calib " + args.path + (args.camera.empty() ? "" : " --camera " + args.camera) +
+             " --fit IMAGE --write-calib OUT.yaml', or --blind-radius R --rim-radius R instead of --fit");
   verbose(common, sub,
           "read " + args.path + (args.camera.empty() ? "" : " (" + args.camera + ")") + ": " + toString(f) + ", " +
               std::to_string(p.image_size.width) + "x" + std::to_string(p.image_size.height) + ", xi " +
@@ -84,12 +91,40 @@ CLI::Validator tupleValidator(size_t n) {
       n == 2 ? "X,Y" : "X,Y,Z");
 }
 
+void addPlanPointOptions(CLI::App& app, std::string& start, std::string& start_m, std::string& goal,
+                         std::string& goal_m) {
+  const CLI::Validator tuple = tupleValidator(2);
+  CLI::Option* s = app.add_option("--start", start, "Start pixel X,Y, or 'robot': the floor below the viewpoint")
+                       ->check(CLI::IsMember({"robot"}) | tuple);
+  CLI::Option* sm = app.add_option("--start-m", start_m, "Start X,Y on the floor in the robot frame [m]")->check(tuple);
+  CLI::Option* g = app.add_option("--goal", goal, "Goal pixel X,Y")->check(tuple);
+  CLI::Option* gm = app.add_option("--goal-m", goal_m, "Goal X,Y on the floor in the robot frame [m]")->check(tuple);
+  s->excludes(sm);
+  g->excludes(gm);
+}
+
+CLI::Option* addRobotPlanningOptions(CLI::App& app, double& saturation_m, double& max_speed, double& step_m) {
+  CLI::Option* sat = app.add_option("--saturation-m", saturation_m,
+                                    "F1_sat of the floor metric [m]: clearance beyond it does not slow the robot")
+                         ->check(CLI::Range(1e-6, 1e6))
+                         ->capture_default_str();
+  app.add_option("--max-speed", max_speed, "Top speed of the velocity profile [m/s]")
+      ->check(CLI::Range(1e-6, 1e6))
+      ->capture_default_str();
+  app.add_option("--step-m", step_m, "Spacing of path_m and poses [m]")->check(CLI::Range(1e-4, 1e3))->capture_default_str();
+  return sat;
+}
+
 void error(const std::string& sub, const std::string& message) {
   std::cerr << "catageo " << sub << ": " << message << std::endl;
 }
 
 void info(const Common& c, const std::string& sub, const std::string& message) {
   if (!c.quiet) error(sub, message);
+}
+
+void warn(const Common& c, const std::string& sub, const std::string& message) {
+  if (!c.quiet) error(sub, "warning: " + message);
 }
 
 void verbose(const Common& c, const std::string& sub, const std::string& message) {
@@ -132,6 +167,33 @@ void checkPixelGridFits(const UnifiedCamera& camera, const std::string& calib) {
                                     " pixels, a pixel grid over the limit of " + std::to_string(limit) +
                                     " vertices; set CATAGEO_MAX_MESH_VERTICES to raise it",
                          limit);
+}
+
+PlanPoint planPoint(const std::string& name, const std::string& pixel, const std::string& metres,
+                    const UnifiedCamera& camera, const std::string& calib) {
+  if (pixel.empty() == metres.empty())
+    throw InvalidArgument("give --" + name + " X,Y" + (name == "start" ? ", --start robot" : std::string()) + " or --" +
+                          name + "-m X,Y (one of them)");
+  const bool floor = camera.parameters().floor_height > 0.0;
+  if (pixel == "robot") {
+    if (name != "start") throw InvalidArgument("--" + name + " robot: only the start can be the robot");
+    return {robotPixel(camera, floor ? FloorPlane::of(camera) : FloorPlane{}), "--start robot"};
+  }
+  if (!pixel.empty()) {
+    const auto v = parseTuple(pixel, 2, "--" + name);
+    return {{v[0], v[1]}, ""};
+  }
+  const std::string option = "--" + name + "-m " + metres;
+  const auto v = parseTuple(metres, 2, "--" + name + "-m");
+  if (!floor)
+    throw DataError(calib, "floor_height",
+                    "missing: " + option + " is a point on the floor in metres, which needs the viewpoint's height "
+                    "above the floor");
+  cv::Vec2d u;
+  if (!robotToPixel(camera, FloorPlane::of(camera), {v[0], v[1]}, u))
+    throw PlanningError(PlanningError::Reason::BeyondHorizon,
+                        option + ": " + name + " " + metres + " m is beyond the floor horizon: the floor metric is undefined there");
+  return {{u[0], u[1]}, option};
 }
 
 int exitCodeOf(const catageo::Error& e) {

@@ -7,6 +7,8 @@
 #include <catageo/calibration.hpp>
 #include <catageo/error.hpp>
 
+#include "pipeline.hpp"
+
 #include <CLI/CLI.hpp>
 #include <nlohmann/json.hpp>
 
@@ -47,17 +49,35 @@ struct CalibrationArgs {
   std::string path, camera;
 };
 
-void addCalibrationOptions(CLI::App& app, CalibrationArgs& args);
+/// `required` = false: a command that can do without (camera --fit).
+void addCalibrationOptions(CLI::App& app, CalibrationArgs& args, bool required = true);
 
-/// Reads the calibration; with -v says what it is.
+/// Reads the calibration; with -v says what it is. A calibration that
+/// carries no radii (OpenCV omnidir, Kalibr) gets a warning saying how to
+/// set them, unless `warn_radii` is false (the command sets them).
 UnifiedCamera loadCamera(const CalibrationArgs& args, const Common& common, const std::string& sub,
-                         CalibrationFormat* format = nullptr);
+                         CalibrationFormat* format = nullptr, bool warn_radii = true);
 
 /// A subcommand: registers its options, returns the action to run.
 using Action = std::function<int()>;
 
 /// Parses "X,Y" (or "X,Y,Z" with n = 3) into numbers.
 std::vector<double> parseTuple(const std::string& text, size_t n, const std::string& what);
+
+/// The pixel of --NAME (X,Y, or "robot" for the start) or --NAME-m X,Y
+/// (one of them, the other empty). A floor point needs the calibration's
+/// floor_height (DataError naming `calib`); one the camera does not see is
+/// a PlanningError (BeyondHorizon).
+PlanPoint planPoint(const std::string& name, const std::string& pixel, const std::string& metres,
+                    const UnifiedCamera& camera, const std::string& calib);
+
+/// --start X,Y|robot, --start-m X,Y, --goal X,Y, --goal-m X,Y (planPoint
+/// resolves them).
+void addPlanPointOptions(CLI::App& app, std::string& start, std::string& start_m, std::string& goal,
+                         std::string& goal_m);
+
+/// --saturation-m, --max-speed, --step-m; returns --saturation-m.
+CLI::Option* addRobotPlanningOptions(CLI::App& app, double& saturation_m, double& max_speed, double& step_m);
 
 /// Parses "WxH" (1 to 16384 pixels each); `what` names the option.
 cv::Size parseSize(const std::string& text, const std::string& what);
@@ -69,6 +89,9 @@ CLI::Validator tupleValidator(size_t n);
 void error(const std::string& sub, const std::string& message);
 /// The same unless -q.
 void info(const Common& c, const std::string& sub, const std::string& message);
+/// "catageo SUB: warning: message", unless -q: what a user should know
+/// even without -v (a fallback rule, a calibration missing something).
+void warn(const Common& c, const std::string& sub, const std::string& message);
 /// The same with -v (and not -q): what a step did.
 void verbose(const Common& c, const std::string& sub, const std::string& message);
 

@@ -3,10 +3,13 @@
 // catageo camera: what a calibration says, and project/lift of points.
 #include "cli_common.hpp"
 #include "commands.hpp"
+#include "pipeline.hpp"
 
 #include <catageo/calibration.hpp>
 #include <catageo/camera.hpp>
 #include <catageo/error.hpp>
+
+#include <opencv2/imgcodecs.hpp>
 
 #include <cstdio>
 #include <iostream>
@@ -27,6 +30,9 @@ struct CameraOptions {
   std::vector<std::string> project;
   std::string stdin_mode;
   std::string write_calib;
+  std::string fit;
+  double blind_radius = -1.0, rim_radius = -1.0;  // < 0: not given
+  double blind_margin = 3.0;
   bool overwrite = false;
 };
 
@@ -50,6 +56,9 @@ nlohmann::json describe(const UnifiedCamera& cam, CalibrationFormat format) {
   const double h = cam.horizonRadius();
   j["horizon_radius"] = std::isfinite(h) ? nlohmann::json(h) : nlohmann::json(nullptr);
   j["floor_height"] = p.floor_height;
+  j["forward_angle"] = p.forward_angle;
+  j["body_mask"] = cam.hasBodyMask() ? nlohmann::json(p.body_mask_file) : nlohmann::json(nullptr);
+  j["body_mask_pixels"] = cam.hasBodyMask() ? cv::countNonZero(p.body_mask) : 0;
   return j;
 }
 
@@ -83,7 +92,13 @@ void printSummary(const nlohmann::json& j) {
                                        : fmt(j["horizon_radius"]) + " px along +x")
      << "\n"
      << "floor height  "
-     << (j["floor_height"].get<double>() > 0 ? fmt(j["floor_height"]) + " m" : "unknown") << "\n";
+     << (j["floor_height"].get<double>() > 0 ? fmt(j["floor_height"]) + " m" : "unknown") << "\n"
+     << "forward       " << fmt(j["forward_angle"]) << " deg counter-clockwise from the top of the image\n"
+     << "body mask     "
+     << (j["body_mask"].is_null() ? std::string("none")
+                                  : j["body_mask"].get<std::string>() + " (" + std::to_string(j["body_mask_pixels"].get<int>()) +
+                                        " px)")
+     << "\n";
   printOut(os.str());
 }
 
@@ -167,13 +182,104 @@ std::vector<std::vector<double>> readPoints(std::istream& in, size_t n) {
   return points;
 }
 
+// The mirror's circles fitted on an image, and the radii about the
+// principal point that they give: the largest circle about (cx, cy) inside
+// the rim, the smallest about it that covers the blind spot, plus a margin
+// (its edge is blurred).
+struct Fit {
+  MirrorFit circles;
+  double offset = 0.0;  // the fitted centre's distance from (cx, cy) [px]
+  double blind_radius = 0.0, rim_radius = 0.0;
+};
+
+Fit fitImage(const std::string& path, const UnifiedCamera* cam, double margin) {
+  const cv::Mat image = readImageQuietly(path, cv::IMREAD_UNCHANGED);
+  if (cam) checkImageSize(image, path, *cam);
+  Fit f;
+  try {
+    f.circles = fitMirror(image);
+  } catch (const DataError& e) {
+    std::string why = e.what();  // "image: why"
+    if (why.rfind(e.source() + ": ", 0) == 0) why = why.substr(e.source().size() + 2);
+    throw DataError(path, "", "no mirror found: " + why);
+  }
+  const cv::Point2d c = f.circles.centre;
+  const cv::Point2d pp = cam ? cam->principalPoint() : c;
+  f.offset = std::hypot(c.x - pp.x, c.y - pp.y);
+  f.rim_radius = f.circles.rim_radius - f.offset;
+  f.blind_radius = f.circles.blind_radius > 0.0 ? f.circles.blind_radius + f.offset + margin : 0.0;
+  return f;
+}
+
+nlohmann::json fitJson(const Fit& f, const std::string& image, bool calibrated) {
+  nlohmann::json j = {{"image", image},
+                      {"centre", {f.circles.centre.x, f.circles.centre.y}},
+                      {"rim_radius", f.circles.rim_radius},
+                      {"blind_radius", f.circles.blind_radius},
+                      {"rim_support", f.circles.rim_support},
+                      {"blind_contrast", f.circles.blind_contrast}};
+  if (calibrated) {
+    j["centre_offset"] = f.offset;
+    j["calibration_rim_radius"] = f.rim_radius;
+    j["calibration_blind_radius"] = f.blind_radius;
+  }
+  return j;
+}
+
+std::string fitText(const nlohmann::json& j, double margin) {
+  std::ostringstream os;
+  os << "fitted on     " << j["image"].get<std::string>() << "\n"
+     << "centre        " << fmt(j["centre"][0]) << ", " << fmt(j["centre"][1]) << " px";
+  if (j.contains("centre_offset")) os << " (" << fmt(j["centre_offset"]) << " px from cx, cy)";
+  os << "\n"
+     << "rim           " << fmt(j["rim_radius"]) << " px, support " << fmt(j["rim_support"])
+     << " (share of the circle with an edge on it)\n"
+     << "blind spot    " << fmt(j["blind_radius"]) << " px, contrast " << fmt(j["blind_contrast"])
+     << " (its edge against the mean edge)\n";
+  if (j.contains("centre_offset"))
+    os << "about cx, cy  rim_radius " << fmt(j["calibration_rim_radius"]) << " px, blind_radius "
+       << fmt(j["calibration_blind_radius"]) << " px (the blind spot's edge + " << fmt(margin) << " px)\n";
+  return os.str();
+}
+
 int run(const CameraOptions& o) {
   const bool to_stdout = o.write_calib == "-";
   if (to_stdout && (o.common.json || !o.lift.empty() || !o.project.empty() || !o.stdin_mode.empty()))
     throw InvalidArgument("--write-calib - prints the calibration on stdout: it goes with no --json, --lift, "
                           "--project or --stdin");
+  const bool sets_radii = !o.fit.empty() || o.blind_radius >= 0.0 || o.rim_radius >= 0.0;
+  if (o.calib.path.empty()) {
+    // The fit alone: the circles the image shows.
+    if (o.fit.empty()) throw InvalidArgument("--calib is required (only --fit IMAGE goes without it)");
+    if (!o.write_calib.empty() || !o.lift.empty() || !o.project.empty() || !o.stdin_mode.empty() ||
+        o.blind_radius >= 0.0 || o.rim_radius >= 0.0)
+      throw InvalidArgument("--write-calib, --lift, --project, --stdin, --blind-radius and --rim-radius need --calib");
+    const nlohmann::json j = fitJson(fitImage(o.fit, nullptr, o.blind_margin), o.fit, false);
+    if (o.common.json) printJson({{"fit", j}});
+    else printOut(fitText(j, o.blind_margin));
+    return kOk;
+  }
   CalibrationFormat format{};
-  const UnifiedCamera cam = loadCamera(o.calib, o.common, "camera", &format);
+  UnifiedCamera cam = loadCamera(o.calib, o.common, "camera", &format, !sets_radii);
+  nlohmann::json fit;
+  if (sets_radii) {
+    CameraParameters p = cam.parameters();
+    if (!o.fit.empty()) {
+      const Fit f = fitImage(o.fit, &cam, o.blind_margin);
+      fit = fitJson(f, o.fit, true);
+      p.rim_radius = f.rim_radius;
+      p.blind_radius = f.blind_radius;
+      verbose(o.common, "camera", "fitted the mirror on " + o.fit + ": rim " + fmt(f.rim_radius) + " px, blind spot " +
+                                      fmt(f.blind_radius) + " px about cx, cy");
+    }
+    if (o.blind_radius >= 0.0) p.blind_radius = o.blind_radius;
+    if (o.rim_radius >= 0.0) p.rim_radius = o.rim_radius;
+    try {
+      cam = UnifiedCamera(p);
+    } catch (const InvalidArgument& e) {
+      throw DataError(o.fit.empty() ? "--blind-radius/--rim-radius" : o.fit, "", e.what());
+    }
+  }
 
   if (to_stdout) {
     printOut(formatCalibration(cam));
@@ -211,6 +317,7 @@ int run(const CameraOptions& o) {
     };
     if (!lifted.empty()) j["lift"] = list(lifted, "pixel", "sphere");
     if (!projected.empty()) j["project"] = list(projected, "point", "pixel");
+    if (!fit.is_null()) j["fit"] = fit;
     printJson(j);
   } else if (points) {
     std::ostringstream out;
@@ -227,6 +334,9 @@ int run(const CameraOptions& o) {
             << fmt(r.out[1]) << "," << (r.valid ? 1 : 0) << "\n";
     }
     printOut(out.str());
+  } else if (!fit.is_null()) {  // the fit, then the calibration it gives (unless written)
+    printOut(fitText(fit, o.blind_margin));
+    if (o.write_calib.empty()) printSummary(describe(cam, format));
   } else if (o.write_calib.empty()) {  // nothing else asked for: what the calibration says
     printSummary(describe(cam, format));
   }
@@ -245,13 +355,28 @@ void addCameraCommand(CLI::App& app, int& exit_code) {
       "for project), or JSON with --json. Lines on stdin hold the numbers separated by commas "
       "(or by spaces alone); blank lines, # comments and a first line of names (u,v or X,Y,Z) are "
       "skipped, any other line is an error naming its number. Reads catageo, OpenCV omnidir and "
-      "Kalibr calibrations (--camera names the camera of a camchain with several).\n\n"
+      "Kalibr calibrations (--camera names the camera of a camchain with several). --fit IMAGE "
+      "finds the mirror's rim and blind spot in an image and prints them; with --calib it sets the "
+      "calibration's radii about (cx, cy) from them (blind spot + --blind-margin), to print or to "
+      "--write-calib. --blind-radius and --rim-radius set them by hand. OpenCV omnidir and Kalibr "
+      "files carry no radii: a warning says so unless they are set.\n\n"
       "Examples:\n"
       "  $ catageo camera --calib C.yaml\n"
       "  $ catageo camera --calib C.yaml --lift 500,300 --project 1,0,0.7\n"
       "  $ printf 'X,Y,Z\\n1,0,0\\n' | catageo camera --calib C.yaml --stdin project --json\n"
-      "  $ catageo camera --calib camchain.yaml --camera cam1 --write-calib C.yaml");
-  addCalibrationOptions(*sub, o->calib);
+      "  $ catageo camera --calib camchain.yaml --camera cam1 --write-calib C.yaml\n"
+      "  $ catageo camera --calib omnidir.yaml --fit frame.png --write-calib C.yaml");
+  addCalibrationOptions(*sub, o->calib, false);
+  sub->add_option("--fit", o->fit,
+                  "Fit the mirror's rim and blind spot on this image; with --calib, set the calibration's radii "
+                  "from them");
+  sub->add_option("--blind-margin", o->blind_margin, "Margin added to the fitted blind spot's edge [px]")
+      ->check(CLI::Range(0.0, 1000.0))
+      ->capture_default_str();
+  sub->add_option("--blind-radius", o->blind_radius, "Set the blind spot's radius about cx, cy [px]")
+      ->check(CLI::Range(0.0, 1e6));
+  sub->add_option("--rim-radius", o->rim_radius, "Set the mirror rim's radius about cx, cy [px] (0 = none)")
+      ->check(CLI::Range(0.0, 1e6));
   sub->add_option("--lift", o->lift, "Lift pixel U,V to the unit sphere (repeatable)")
       ->check(tupleValidator(2));
   sub->add_option("--project", o->project, "Project point X,Y,Z of the sphere frame (repeatable)")

@@ -33,6 +33,7 @@ int run(const FreeSpaceCommand& o) {
   fo.threshold = o.threshold;
   fo.hybrid_lambda = o.hybrid;
   const FreeSpace fs = extractFreeSpace(image, cam, fo);
+  for (const std::string& w : fs.warnings) warn(o.common, "freespace", w);
   const int free = cv::countNonZero(fs.mask);
   verbose(o.common, "freespace", "colour front and threshold: " + std::to_string(fs.seconds) + " s");
   writeImage(o.output, fs.mask, o.overwrite, o.output == "-" ? ".png" : "");
@@ -41,16 +42,15 @@ int run(const FreeSpaceCommand& o) {
     writeImage(o.distance, fs.distance, o.overwrite);
     verbose(o.common, "freespace", "wrote " + o.distance);
   }
-  info(o.common, "freespace", std::to_string(free) + " free pixels, threshold " + std::to_string(fs.threshold) +
-                                  ", " + std::to_string(fs.holes.size()) + " holes");
+  info(o.common, "freespace", std::to_string(free) + " free pixels, threshold " + std::to_string(fs.threshold) + " (" +
+                                  toString(fs.threshold_method) + ", confidence " + std::to_string(fs.confidence) +
+                                  "), " + std::to_string(fs.holes.size()) + " holes");
   if (o.common.json) {
-    printJson({{"output", o.output},
-               {"distance", o.distance.empty() ? nlohmann::json(nullptr) : nlohmann::json(o.distance)},
-               {"free_pixels", free},
-               {"threshold", fs.threshold},
-               {"outlines", fs.outlines.size()},
-               {"holes", fs.holes.size()},
-               {"seconds", fs.seconds}});
+    nlohmann::json j = {{"output", o.output},
+                        {"distance", o.distance.empty() ? nlohmann::json(nullptr) : nlohmann::json(o.distance)}};
+    j.update(freeSpaceJson(fs));
+    j["seconds"] = fs.seconds;
+    printJson(j);
   }
   return kOk;
 }
@@ -60,10 +60,13 @@ int run(const FreeSpaceCommand& o) {
 void addFreeSpaceCommand(CLI::App& app, int& exit_code) {
   auto o = std::make_shared<FreeSpaceCommand>();
   CLI::App* sub = app.add_subcommand("freespace", "Free-space mask of a colour image");
-  sub->footer("Marches the colour structure-tensor metric from a ring around the blind spot and "
-              "thresholds the colour distance at the first valley of its histogram (or at "
-              "--threshold). Writes an 8-bit mask, 255 = free, the size of the image; --distance "
-              "writes the colour distance as a float TIFF.\n\n"
+  sub->footer("Marches the colour metric from a ring around the robot's footprint (the blind spot and "
+              "the calibration's body_mask, never free) and cuts the colour distance where a competing "
+              "non-floor front arrives first, at the first valley of its histogram, or at --threshold. "
+              "Writes an 8-bit mask, 255 = free, the size of the image; --distance writes the colour "
+              "distance as a float TIFF. --json adds threshold_method, confidence and warnings; "
+              "warnings (a fallback rule, seed pixels dropped) print on stderr as 'warning:' lines "
+              "unless -q.\n\n"
               "Examples:\n"
               "  $ catageo freespace frame.png --calib C.yaml -o free.png\n"
               "  $ catageo freespace frame.png --calib C.yaml -o - --distance dc.tiff > free.png");

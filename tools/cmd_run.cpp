@@ -28,6 +28,7 @@
 #include <future>
 #include <iostream>
 #include <memory>
+#include <mutex>
 #include <optional>
 #include <set>
 
@@ -40,8 +41,9 @@ struct RunCommand {
   Common common;
   CalibrationArgs calib;
   std::vector<std::string> inputs;
-  std::string start, goal, outdir;
+  std::string start, goal, start_m, goal_m, outdir;
   std::string metric = "riemannian";
+  double saturation_m = 1.0, max_speed = 1.0, step_m = 0.05;
   std::string birdseye_size = "800x800";
   std::string outputs = "report,paths,maps,pictures,views";
   double scale = 100.0;
@@ -197,6 +199,7 @@ struct Outcome {
   nlohmann::json entry;
   std::string error;
   int code = kOk;
+  std::vector<std::string> warnings;  // the free space's, for stderr
 };
 
 // The frames of a video, read one at a time through OpenCV's FFmpeg
@@ -354,11 +357,55 @@ int worse(int a, int b) {
   return std::max(a, b);
 }
 
+// The Navigators of the run: one per thread at work, each kept from frame
+// to frame (what depends on the camera alone is made once per Navigator).
+class Navigators {
+ public:
+  Navigators(const UnifiedCamera& camera, const NavigatorOptions& options) : camera_(camera), options_(options) {}
+
+  // A Navigator for one frame, back in the pool when the lease ends.
+  class Lease {
+   public:
+    Lease(Navigators& pool, std::unique_ptr<Navigator> n) : pool_(pool), n_(std::move(n)) {}
+    ~Lease() {
+      const std::lock_guard<std::mutex> lock(pool_.mutex_);
+      pool_.free_.push_back(std::move(n_));
+    }
+    Lease(const Lease&) = delete;
+    Lease& operator=(const Lease&) = delete;
+    Navigator& operator*() const { return *n_; }
+
+   private:
+    Navigators& pool_;
+    std::unique_ptr<Navigator> n_;
+  };
+
+  // Throws what the Navigator's constructor throws (a camera without a seed ring).
+  Lease lease() {
+    {
+      const std::lock_guard<std::mutex> lock(mutex_);
+      if (!free_.empty()) {
+        std::unique_ptr<Navigator> n = std::move(free_.back());
+        free_.pop_back();
+        return Lease(*this, std::move(n));
+      }
+    }
+    return Lease(*this, std::make_unique<Navigator>(camera_, options_));
+  }
+
+ private:
+  const UnifiedCamera& camera_;
+  NavigatorOptions options_;
+  std::mutex mutex_;
+  std::vector<std::unique_ptr<Navigator>> free_;
+};
+
 struct Context {
   const RunCommand& o;
   const UnifiedCamera& camera;
   FrameSettings settings;
   bool single;  // one image: its outputs and the run's report.json share --outdir
+  Navigators* navigators;
 };
 
 // Processes one frame and writes its outputs (in any thread: it prints nothing).
@@ -376,7 +423,10 @@ Outcome work(const Context& ctx, const Frame& f) {
   };
   if (!f.error.empty()) return failed(f.error, f.code);
   try {
-    FrameResult result = processFrame(ctx.camera, f.image, ctx.settings);
+    FrameResult result = [&] {
+      const Navigators::Lease navigator = ctx.navigators->lease();
+      return processFrame(*navigator, f.image, ctx.settings);
+    }();
     const auto t = Clock::now();
     const fs::path dir = fs::path(ctx.o.outdir) / f.folder;
     const unsigned outputs = ctx.settings.outputs;
@@ -385,8 +435,13 @@ Outcome work(const Context& ctx, const Frame& f) {
     if (outputs & kPaths) {
       writeFileAtomically((dir / "path_riemannian.json").string(), result.path_riemannian.dump(2) + "\n", ctx.o.overwrite);
       writeFileAtomically((dir / "path_euclidean.json").string(), result.path_euclidean.dump(2) + "\n", ctx.o.overwrite);
+      if (!result.csv_riemannian.empty()) {
+        writeFileAtomically((dir / "path_riemannian.csv").string(), result.csv_riemannian, ctx.o.overwrite);
+        writeFileAtomically((dir / "path_euclidean.csv").string(), result.csv_euclidean, ctx.o.overwrite);
+      }
     }
     nlohmann::json report = std::move(result.report);
+    for (const auto& w : report["free_space"]["warnings"]) out.warnings.push_back(f.source + ": " + w.get<std::string>());
     report["input"] = r["input"];
     report["outdir"] = r["outdir"];
     nlohmann::json& seconds = report["seconds"];
@@ -421,12 +476,14 @@ int run(const RunCommand& o) {
   const unsigned outputs = parseOutputs(o.outputs);
   const UnifiedCamera cam = loadCamera(o.calib, o.common, "run");
   checkPixelGridFits(cam, o.calib.path);
-  Context ctx{o, cam, FrameSettings{}, false};
+  Context ctx{o, cam, FrameSettings{}, false, nullptr};
   FrameSettings& settings = ctx.settings;
-  const auto s = parseTuple(o.start, 2, "--start"), g = parseTuple(o.goal, 2, "--goal");
-  settings.start = {s[0], s[1]};
-  settings.goal = {g[0], g[1]};
+  settings.start = planPoint("start", o.start, o.start_m, cam, o.calib.path);
+  settings.goal = planPoint("goal", o.goal, o.goal_m, cam, o.calib.path);
   settings.metric = o.metric;
+  settings.saturation_m = o.saturation_m;
+  settings.max_speed = o.max_speed;
+  settings.step_m = o.step_m;
   settings.birdseye_scale = o.scale;
   settings.birdseye_size = parseSize(o.birdseye_size, "--birdseye-size");
   settings.outputs = outputs;
@@ -434,6 +491,8 @@ int run(const RunCommand& o) {
   const bool one_file = o.inputs.size() == 1 && inputs.size() == 1 && !fs::is_directory(o.inputs[0]);
   nameFolders(inputs, one_file);
   ctx.single = inputs.size() == 1 && inputs[0].folder.empty() && !inputs[0].video;
+  Navigators navigators(cam, navigatorOptions(settings, cam));
+  ctx.navigators = &navigators;
   checkOutputsFree(o, inputs, frameOutputFiles(settings, cam), outputs);
   prepareFolder(o.outdir);
   RunReport report((outputs & kReport) ? std::optional<std::string>((fs::path(o.outdir) / "report.json").string())
@@ -451,6 +510,8 @@ int run(const RunCommand& o) {
   std::deque<std::future<Outcome>> running;
   auto take = [&](Outcome out) {
     ++done;
+    if (!out.warnings.empty()) progress.clear();
+    for (const std::string& w : out.warnings) warn(o.common, "run", w);
     if (!out.error.empty()) {
       progress.clear();
       error("run", out.error);
@@ -558,19 +619,22 @@ void addRunCommand(CLI::App& app, int& exit_code) {
       "and the float TIFFs of the colour distance and of the clearance (F1) and potential (F2) of "
       "both planners; 'pictures' those maps as colour PNG with the paths drawn (Riemannian red, "
       "Euclidean blue) and the paths on the image; 'views' bird's-eye and panoramic views; "
-      "'paths' both paths as JSON; 'report' report.json: every frame's clearance comparison and "
+      "'paths' both paths as JSON (and CSV with floor_height, as 'plan --csv'); 'report' report.json: every frame's clearance comparison and "
       "per-stage seconds, and the run's frames per second. One image writes into DIR; otherwise "
       "each image gets a folder named after it (made unique) and each video frame a folder "
       "frame_NNNNN. A frame that fails (a corrupt image or video frame, no path) is reported and "
-      "the run goes on; the exit code then says why (65 bad data before 3 no path).\n\n"
+      "the run goes on; the exit code then says why (65 bad data before 3 no path). Start and goal "
+      "are given as in 'catageo plan': pixels, --start robot, or --start-m/--goal-m in metres of the "
+      "robot frame.\n\n"
       "Examples:\n"
       "  $ catageo run frame.png --calib C.yaml --start 558,190 --goal 213,276 --outdir out\n"
+      "  $ catageo run frame.png --calib C.yaml --start robot --goal-m 2.4,0.3 --saturation-m 0.5 --outdir out\n"
       "  $ catageo run video.avi --calib C.yaml --start 558,190 --goal 213,276 --outdir out --outputs report --threads 2\n"
       "  $ catageo run frames/ --calib C.yaml --start 558,190 --goal 213,276 --outdir out --outputs report,paths --json");
   sub->add_option("inputs", o->inputs, "Images, folders of images or videos")->required();
   addCalibrationOptions(*sub, o->calib);
-  sub->add_option("--start", o->start, "Start pixel X,Y")->required()->check(tupleValidator(2));
-  sub->add_option("--goal", o->goal, "Goal pixel X,Y")->required()->check(tupleValidator(2));
+  addPlanPointOptions(*sub, o->start, o->start_m, o->goal, o->goal_m);
+  addRobotPlanningOptions(*sub, o->saturation_m, o->max_speed, o->step_m);
   sub->add_option("--outdir", o->outdir, "Output folder")->required();
   sub->add_option("--outputs", o->outputs, "What to write: a comma-separated list of report, paths, maps, pictures, views")
       ->capture_default_str();

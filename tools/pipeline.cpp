@@ -74,7 +74,46 @@ PathMetric pathMetricOf(const std::string& name, const UnifiedCamera& camera) {
   return camera.parameters().floor_height > 0.0 ? PathMetric::Floor : PathMetric::Sphere;
 }
 
-nlohmann::json pathJson(const PlannedPath& p) {
+nlohmann::json freeSpaceJson(const FreeSpace& fs) {
+  return {{"free_pixels", cv::countNonZero(fs.mask)},
+          {"outlines", fs.outlines.size()},
+          {"holes", fs.holes.size()},
+          {"threshold", fs.threshold},
+          {"threshold_method", toString(fs.threshold_method)},
+          {"confidence", fs.confidence},
+          {"warnings", fs.warnings}};
+}
+
+PlannedPath planBetween(const PathPlanner& planner, const PlanPoint& start, const PlanPoint& goal,
+                        cv::OutputArray potential) {
+  try {
+    return planner.plan(start.pixel, goal.pixel, potential);
+  } catch (const PlanningError& e) {
+    using R = PlanningError::Reason;
+    const std::string what = e.what();
+    const bool about_start = e.reason() == R::StartNotFree || (e.reason() == R::BeyondHorizon && what.rfind("start", 0) == 0);
+    const bool about_goal = e.reason() == R::GoalNotFree || (e.reason() == R::BeyondHorizon && what.rfind("goal", 0) == 0);
+    const PlanPoint* p = about_start ? &start : about_goal ? &goal : nullptr;
+    if (p && !p->given.empty()) throw PlanningError(e.reason(), p->given + ": " + what);
+    throw;
+  }
+}
+
+std::string pathCsv(const PlannedPath& p) {
+  auto num = [](double v) {
+    if (!std::isfinite(v)) return std::string("nan");
+    char buf[32];
+    std::snprintf(buf, sizeof buf, "%.17g", v);
+    return std::string(buf);
+  };
+  std::string out = "s_m,x,y,yaw,clearance_m,velocity_mps\n";
+  for (size_t i = 0; i < p.path_m.size(); ++i)
+    out += num(p.s_m[i]) + "," + num(p.poses[i][0]) + "," + num(p.poses[i][1]) + "," + num(p.poses[i][2]) + "," +
+           num(p.clearance_along_m[i]) + "," + num(p.velocity_mps[i]) + "\n";
+  return out;
+}
+
+nlohmann::json pathJson(const PlannedPath& p, const UnifiedCamera& camera) {
   nlohmann::json j;
   j["metric"] = toString(p.metric);
   j["start"] = {p.start.x, p.start.y};
@@ -98,13 +137,33 @@ nlohmann::json pathJson(const PlannedPath& p) {
   }
   j["velocity_profile"] = profile;
   j["saturation"] = p.saturation;
+  j["saturation_m"] = finite(p.saturation_m);
+  if (!p.path_m.empty() || camera.parameters().floor_height > 0.0) {
+    j["frame"] = {{"name", "robot"},
+                  {"definition", "origin on the floor below the viewpoint, x forward (toward the top of the image, "
+                                 "turned by forward_angle), y to the robot's left, z up; metres; yaw counter-clockwise "
+                                 "from x, radians"},
+                  {"forward_angle_deg", camera.parameters().forward_angle}};
+    nlohmann::json xy = nlohmann::json::array(), poses = nlohmann::json::array();
+    for (const auto& q : p.path_m) xy.push_back({q[0], q[1]});
+    for (const auto& q : p.poses) poses.push_back({q[0], q[1], q[2]});
+    j["path_m"] = xy;
+    j["poses"] = poses;
+    j["s_m"] = p.s_m;
+    nlohmann::json c = nlohmann::json::array();
+    for (double v : p.clearance_along_m) c.push_back(finite(v));
+    j["clearance_along_m"] = c;
+    j["velocity_mps"] = p.velocity_mps;
+  }
   j["seconds"] = p.seconds;
   return j;
 }
 
 nlohmann::json pathSummaryJson(const nlohmann::json& path_json) {
   nlohmann::json s = path_json;
-  for (const char* key : {"path", "path_floor_m", "velocity_profile"}) s.erase(key);
+  for (const char* key : {"path", "path_floor_m", "velocity_profile", "path_m", "poses", "s_m", "clearance_along_m",
+                          "velocity_mps"})
+    s.erase(key);
   return s;
 }
 

@@ -5,6 +5,7 @@
 #pragma once
 
 #include <catageo/camera.hpp>
+#include <catageo/freespace.hpp>
 #include <catageo/planning.hpp>
 
 #include <nlohmann/json.hpp>
@@ -46,13 +47,38 @@ cv::Mat readCameraMask(const std::string& path, const UnifiedCamera& camera);
 /// the calibration has floor_height, else sphere.
 PathMetric pathMetricOf(const std::string& name, const UnifiedCamera& camera);
 
+/// The figures of a free space: free pixels, holes, the threshold, the rule
+/// that chose it (threshold_method) and its confidence, the warnings.
+nlohmann::json freeSpaceJson(const FreeSpace& free);
+
+/// A start or goal as the user gave it: a pixel (X,Y), the robot itself
+/// ("robot": robotPixel), or a floor point of the robot frame in metres.
+struct PlanPoint {
+  cv::Point2d pixel;
+  std::string given;  ///< how it was given when not as a pixel ("--goal-m 1,0.5"), named in errors
+};
+
+/// planner.plan(); a PlanningError about a point given in metres or as the
+/// robot names the option it came from.
+PlannedPath planBetween(const PathPlanner& planner, const PlanPoint& start, const PlanPoint& goal,
+                        cv::OutputArray potential = cv::noArray());
+
 /// The JSON of a planned path: path in pixels (and on the floor), lengths,
-/// clearance figures, velocity profile.
-nlohmann::json pathJson(const PlannedPath& path);
+/// clearance figures, velocity profile; with floor_height the path for a
+/// controller in the robot frame (path_m, poses, s_m, clearance_along_m,
+/// velocity_mps) and the frame's definition.
+nlohmann::json pathJson(const PlannedPath& path, const UnifiedCamera& camera);
 
 /// pathJson without the per-point arrays (path, path_floor_m,
-/// velocity_profile): the figures of a path, for summaries.
+/// velocity_profile, path_m, poses, s_m, ...): the figures of a path, for
+/// summaries.
 nlohmann::json pathSummaryJson(const nlohmann::json& path_json);
+
+/// The path for a controller as CSV: a header line
+/// "s_m,x,y,yaw,clearance_m,velocity_mps", then one line per point of
+/// path_m, every number exact (17 significant digits; nan where the
+/// clearance is not defined).
+std::string pathCsv(const PlannedPath& path);
 
 /// A float map coloured (NaN black) with paths drawn on it, for people.
 cv::Mat colourMap(const cv::Mat& map, const std::vector<std::vector<cv::Point2d>>& paths,

@@ -10,6 +10,7 @@
 
 #include <algorithm>
 #include <functional>
+#include <memory>
 #include <sstream>
 
 namespace catageo::cli {
@@ -84,36 +85,56 @@ std::vector<std::string> frameOutputFiles(const FrameSettings& o, const UnifiedC
   for (const ImageFile& f : kImageFiles)
     if (wanted(f.name, o, cam)) files.push_back(f.name);
   if (o.outputs & kPaths) files.insert(files.end(), {"path_riemannian.json", "path_euclidean.json"});
+  if ((o.outputs & kPaths) && hasFloor(cam)) files.insert(files.end(), {"path_riemannian.csv", "path_euclidean.csv"});
   if (o.outputs & kReport) files.push_back("report.json");
   return files;
 }
 
+NavigatorOptions navigatorOptions(const FrameSettings& o, const UnifiedCamera& cam) {
+  NavigatorOptions n;
+  n.riemannian.metric = pathMetricOf(o.metric, cam);
+  for (PlanningOptions* p : {&n.riemannian, &n.euclidean}) {
+    p->saturation_m = o.saturation_m;
+    p->max_speed = o.max_speed;
+    p->step_m = o.step_m;
+  }
+  n.euclidean.metric = PathMetric::Euclidean;
+  return n;
+}
+
 FrameResult processFrame(const UnifiedCamera& cam, const cv::Mat& image, const FrameSettings& o) {
+  Navigator navigator(cam, navigatorOptions(o, cam));
+  return processFrame(navigator, image, o);
+}
+
+FrameResult processFrame(Navigator& navigator, const cv::Mat& image, const FrameSettings& o) {
+  const UnifiedCamera& cam = navigator.camera();
+  const NavigatorOptions& no = navigator.options();
   FrameResult result;
   nlohmann::json& report = result.report;
   nlohmann::json stages;
-  const cv::Point2d start = o.start, goal = o.goal;
   // F1 and F2 are rasterised only for the maps and pictures.
   const bool rasters = o.outputs & (kMaps | kPictures);
 
   auto t = Clock::now();
-  const FreeSpace free = extractFreeSpace(image, cam);
+  const FreeSpace free = navigator.freeSpace(image);
   stages["freespace"] = secondsSince(t);
 
+  // One mesh of the free space for both planners.
   t = Clock::now();
-  PlanningOptions ro;
-  ro.metric = pathMetricOf(o.metric, cam);
-  const PathPlanner riemannian(free.mask, cam, ro);
+  const auto space = std::make_shared<const FreeSpaceMesh>(free.mask, cam, no.mesh, no.riemannian.floor_radius);
+  stages["mesh"] = secondsSince(t);
+
+  t = Clock::now();
+  const PathPlanner riemannian(space, no.riemannian);
   cv::Mat f2r;
-  const PlannedPath pr = rasters ? riemannian.plan(start, goal, f2r) : riemannian.plan(start, goal);
+  const PlannedPath pr = rasters ? planBetween(riemannian, o.start, o.goal, f2r) : planBetween(riemannian, o.start, o.goal);
   stages["plan_riemannian"] = secondsSince(t);
 
   t = Clock::now();
-  PlanningOptions eo;
-  eo.metric = PathMetric::Euclidean;
-  const PathPlanner euclidean(free.mask, cam, eo);
+  const PathPlanner euclidean(space, no.euclidean);
   cv::Mat f2e;
-  const PlannedPath pe = rasters ? euclidean.plan(start, goal, f2e) : euclidean.plan(start, goal);
+  const PlannedPath pe = rasters ? planBetween(euclidean, o.start, o.goal, f2e) : planBetween(euclidean, o.start, o.goal);
   stages["plan_euclidean"] = secondsSince(t);
 
   t = Clock::now();
@@ -160,8 +181,12 @@ FrameResult processFrame(const UnifiedCamera& cam, const cv::Mat& image, const F
   }
   if (!result.images.empty()) stages["pictures"] = secondsSince(t);
 
-  result.path_riemannian = pathJson(pr);
-  result.path_euclidean = pathJson(pe);
+  result.path_riemannian = pathJson(pr, cam);
+  result.path_euclidean = pathJson(pe, cam);
+  if ((o.outputs & kPaths) && floor) {
+    result.csv_riemannian = pathCsv(pr);
+    result.csv_euclidean = pathCsv(pe);
+  }
   const nlohmann::json &jr = result.path_riemannian, &je = result.path_euclidean;
   // The paper's figures 12 and 13: clearance along both paths.
   report["riemannian"] = pathSummaryJson(jr);
@@ -173,8 +198,7 @@ FrameResult processFrame(const UnifiedCamera& cam, const cv::Mat& image, const F
       {"length_m", {{"riemannian", jr["length_m"]}, {"euclidean", je["length_m"]}}},
       {"riemannian_keeps_more_clearance",
        floor ? nlohmann::json(pr.min_clearance_m >= pe.min_clearance_m) : nlohmann::json(nullptr)}};
-  report["free_space"] = {{"threshold", free.threshold}, {"free_pixels", cv::countNonZero(free.mask)},
-                          {"holes", free.holes.size()}};
+  report["free_space"] = freeSpaceJson(free);
   report["seconds"] = stages;
   return result;
 }

@@ -8,6 +8,9 @@
 #pragma once
 
 #include <catageo/camera.hpp>
+#include <catageo/navigator.hpp>
+
+#include "pipeline.hpp"
 
 #include <nlohmann/json.hpp>
 #include <opencv2/core.hpp>
@@ -23,7 +26,7 @@ namespace catageo::cli {
 /// plans are always computed: every output needs them.
 enum Output : unsigned {
   kReport = 1u << 0,    ///< report.json
-  kPaths = 1u << 1,     ///< path_riemannian.json, path_euclidean.json
+  kPaths = 1u << 1,     ///< path_riemannian.json, path_euclidean.json (and .csv with floor_height)
   kMaps = 1u << 2,      ///< mask.png and the float TIFFs (colour distance, F1, F2)
   kPictures = 1u << 3,  ///< colour PNGs of the maps with the paths, paths.png
   kViews = 1u << 4,     ///< birdseye.png, birdseye_clearance.png, panorama.png
@@ -37,8 +40,11 @@ unsigned parseOutputs(const std::string& list);
 std::vector<std::string> outputNames(unsigned outputs);
 
 struct FrameSettings {
-  cv::Point2d start, goal;              ///< pixels
+  PlanPoint start, goal;                ///< pixels, and how they were given
   std::string metric = "riemannian";    ///< the Riemannian planner's: riemannian, sphere or floor
+  double saturation_m = 1.0;            ///< F1_sat of the floor metric [m]
+  double max_speed = 1.0;               ///< velocity profile's top speed [m/s]
+  double step_m = 0.05;                 ///< spacing of path_m and poses [m]
   double birdseye_scale = 100.0;        ///< bird's-eye pixels per metre
   cv::Size birdseye_size{800, 800};
   cv::Size panorama_size{1440, 240};
@@ -48,6 +54,7 @@ struct FrameSettings {
 struct FrameResult {
   std::vector<std::pair<std::string, cv::Mat>> images;  ///< output file name, image or float map (those asked for)
   nlohmann::json path_riemannian, path_euclidean;        ///< pathJson of both plans
+  std::string csv_riemannian, csv_euclidean;             ///< pathCsv of both (with `paths` and floor_height)
   nlohmann::json report;  ///< comparison, free space, per-stage seconds (without writing)
 };
 
@@ -60,7 +67,15 @@ using Clock = std::chrono::steady_clock;
 /// Wall time since t [s], for the report's per-stage timings.
 inline double secondsSince(Clock::time_point t) { return std::chrono::duration<double>(Clock::now() - t).count(); }
 
-/// Throws catageo::Error (PlanningError when there is no path).
+/// The Navigator's options for these settings: its planners' metric,
+/// saturation, speed and step.
+NavigatorOptions navigatorOptions(const FrameSettings& settings, const UnifiedCamera& camera);
+
+/// One frame through `navigator` (made with navigatorOptions(settings,
+/// camera)), which keeps what depends on the camera alone from frame to
+/// frame. Throws catageo::Error (PlanningError when there is no path).
+FrameResult processFrame(Navigator& navigator, const cv::Mat& image, const FrameSettings& settings);
+/// One frame with a Navigator of its own.
 FrameResult processFrame(const UnifiedCamera& camera, const cv::Mat& image, const FrameSettings& settings);
 
 }  // namespace catageo::cli

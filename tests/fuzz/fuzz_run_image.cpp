@@ -33,8 +33,8 @@ extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {
   using namespace catageo;
   const std::string bytes(reinterpret_cast<const char*>(data), size);
   cli::FrameSettings settings;
-  settings.start = {139.325, 47.35};  // the README's start and goal at a quarter of the size
-  settings.goal = {52.875, 68.675};
+  settings.start = {{139.325, 47.35}, ""};  // the README's start and goal at a quarter of the size
+  settings.goal = {{52.875, 68.675}, ""};
   settings.birdseye_scale = 25.0;
   settings.birdseye_size = {200, 200};
   settings.panorama_size = {360, 60};
