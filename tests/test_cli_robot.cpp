@@ -238,9 +238,10 @@ TEST_F(Cli, TheCalibrationsBodyMaskIsReportedKeptAndNeverFree) {
 }
 
 TEST_F(Cli, TheFittedMirrorIsTheRendersCalibration) {
-  // The scenes of the library's MirrorFit test: centre and rim within
-  // 0.5 px; the blind radius is the reflection's edge plus 3 px, as the
-  // renders' calibrations have it.
+  // The scenes of the library's MirrorFit test: centre, rim and blind
+  // radius within 0.5 px of their calibrations (whose blind radius is the
+  // reflection's edge plus 3 px, the default --blind-margin). Measured: at
+  // most 0.05, 0.17 and 0.41 px.
   for (const char* name : {"obstacles_indoor_parabolic", "obstacles_outdoor_hyperbolic", "tuning/office_doorway_tiles",
                            "tuning/street_sun_parabolic", "tuning/lobby_glossy_grey", "tuning/corridor_crop_carpet",
                            "tuning/warehouse_1280_hyperbolic", "tuning/rover_workshop_planks",
@@ -260,7 +261,7 @@ TEST_F(Cli, TheFittedMirrorIsTheRendersCalibration) {
         << name;
     EXPECT_NEAR(f["rim_radius"].get<double>(), c["rim_radius"].get<double>(), 0.5) << name;
     EXPECT_NEAR(j["camera"]["rim_radius"].get<double>(), c["rim_radius"].get<double>(), 0.5) << name;
-    EXPECT_NEAR(j["camera"]["blind_radius"].get<double>(), c["blind_radius"].get<double>(), 1.5) << name;
+    EXPECT_NEAR(j["camera"]["blind_radius"].get<double>(), c["blind_radius"].get<double>(), 0.5) << name;
     EXPECT_GT(f["rim_support"].get<double>(), 0.8) << name;
   }
   // An image that shows no mirror.
@@ -294,7 +295,7 @@ TEST_F(Cli, ACalibrationWithoutRadiiGetsThemFromTheImage) {
   r = run("camera --calib fitted.yaml --json");
   const nlohmann::json c = nlohmann::json::parse(r.out)["camera"];
   EXPECT_NEAR(c["rim_radius"].get<double>(), 285.0, 0.5);
-  EXPECT_NEAR(c["blind_radius"].get<double>(), 62.017, 1.5);
+  EXPECT_NEAR(c["blind_radius"].get<double>(), 62.017, 0.5);
   // Or by hand, without the image.
   r = run("camera --calib omni.yaml --blind-radius 60 --rim-radius 280 --write-calib hand.yaml");
   ASSERT_EQ(r.code, 0) << r.err;
