@@ -366,6 +366,9 @@ TEST(Calibration, ABadBodyMaskNamesTheCalibrationAndTheKey) {
     EXPECT_NE(msg.find(c.words), std::string::npos) << c.value << ": " << msg;
     EXPECT_NE(msg.find("(line 12)"), std::string::npos) << msg;
   }
+  // "-" is a file of that name, not stdin.
+  const std::string dash = dataErrorOf([&] { parseCalibration(kOwn800x600 + "body_mask: '-'\n", "t.yaml"); });
+  EXPECT_NE(dash.find("t.yaml: field 'body_mask': the body mask cannot be used: ./-"), std::string::npos) << dash;
   for (const char* angle : {".nan", ".inf", "north"}) {
     const std::string msg = dataErrorOf([&] { parseCalibration(kOwn800x600 + "forward_angle: " + angle + "\n", "a.yaml"); });
     EXPECT_NE(msg.find("a.yaml: field 'forward_angle': must be"), std::string::npos) << msg;

@@ -393,7 +393,8 @@ void readBodyMask(const FieldReader& r, const std::string& base, CameraParameter
   const std::string name = r.text("body_mask");
   if (name.empty()) r.fail("body_mask", "must name an image file (got an empty string)");
   const std::filesystem::path file(name);
-  const std::string resolved = file.is_absolute() || base.empty() ? name : (std::filesystem::path(base) / file).string();
+  std::string resolved = file.is_absolute() || base.empty() ? name : (std::filesystem::path(base) / file).string();
+  if (resolved == "-") resolved = "./-";  // a file named "-", never stdin
   try {
     p.body_mask = readMask(resolved, p.image_size);
   } catch (const Error& e) {
