@@ -16,7 +16,8 @@
 namespace catageo::cli {
 
 const char* const kExitCodes =
-    "0 success, 3 no path (start or goal not free, or not connected), 64 usage, 65 bad data, "
+    "0 success, 3 no path (start or goal not free or beyond the floor horizon, or not connected), 64 usage, "
+    "65 bad data, "
     "66 no input, 70 internal error, 73 cannot create or write an output (stdout included)";
 
 void addCommonOptions(CLI::App& app, Common& common) {
