@@ -160,7 +160,7 @@ void bindCamera(py::module_& m) {
           [](CameraParameters& p, ArrayLike mask) { p.body_mask = bodyMaskArg(mask); },
           "the robot's own body in the image (H x W uint8, non-zero = body; a copy), or None")
       .def_readwrite("body_mask_file", &CameraParameters::body_mask_file,
-                     "where body_mask was read from, as the calibration file wrote it")
+                     "where body_mask was read from: the body_mask key resolved from the calibration file's folder (or absolute)")
       .def("__repr__", [](const CameraParameters& p) { return "CameraParameters(" + describe(p) + ")"; });
 
   py::class_<FloorPlane> floor_plane(m, "FloorPlane",
