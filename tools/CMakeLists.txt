@@ -8,9 +8,11 @@ add_executable(catageo_cli
   cmd_camera.cpp
   cmd_distance.cpp
   cmd_freespace.cpp
+  cmd_map.cpp
   cmd_plan.cpp
   cmd_views.cpp
   cmd_run.cpp
+  map_output.cpp
   pipeline.cpp
   run_frame.cpp
 )

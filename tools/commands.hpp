@@ -13,6 +13,7 @@ void addDistanceCommand(CLI::App& app, int& exit_code);
 void addFreeSpaceCommand(CLI::App& app, int& exit_code);
 void addPlanCommand(CLI::App& app, int& exit_code);
 void addViewCommands(CLI::App& app, int& exit_code);  // birdseye, panorama
+void addMapCommand(CLI::App& app, int& exit_code);
 void addRunCommand(CLI::App& app, int& exit_code);
 
 }  // namespace catageo::cli

@@ -109,6 +109,7 @@ int main(int argc, char** argv) {
   addFreeSpaceCommand(app, exit_code);
   addPlanCommand(app, exit_code);
   addViewCommands(app, exit_code);
+  addMapCommand(app, exit_code);
   addRunCommand(app, exit_code);
   for (CLI::App* sub : app.get_subcommands([](CLI::App*) { return true; })) sub->set_version_flag("--version", version);
 

@@ -2,6 +2,7 @@
 #include "pipeline.hpp"
 
 #include <catageo/error.hpp>
+#include <catageo/freespace.hpp>
 #include <catageo/io.hpp>
 
 #include <opencv2/imgcodecs.hpp>
@@ -65,6 +66,21 @@ cv::Mat readCameraImage(const std::string& path, const UnifiedCamera& camera) {
 cv::Mat readCameraMask(const std::string& path, const UnifiedCamera& camera) {
   const QuietStderr quiet;
   return readMask(path, camera.imageSize());
+}
+
+cv::Mat readFreeSpaceMask(const std::string& image, const std::string& mask, const UnifiedCamera& camera,
+                          const CalibrationArgs& calib, const Common& common, const std::string& sub) {
+  if (!mask.empty()) {
+    const cv::Mat free = readCameraMask(mask, camera);
+    verbose(common, sub, "read " + mask + ": " + std::to_string(cv::countNonZero(free)) + " free pixels");
+    return free;
+  }
+  checkPixelGridFits(camera, calib.path);
+  const FreeSpace fs = extractFreeSpace(readCameraImage(image, camera), camera);
+  verbose(common, sub, "free space of " + image + ": " + std::to_string(cv::countNonZero(fs.mask)) +
+                           " pixels, threshold " + std::to_string(fs.threshold) + ", " + std::to_string(fs.seconds) +
+                           " s");
+  return fs.mask;
 }
 
 PathMetric pathMetricOf(const std::string& name, const UnifiedCamera& camera) {

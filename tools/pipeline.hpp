@@ -4,6 +4,8 @@
 // calibration, JSON of planned paths, pictures of maps with paths drawn.
 #pragma once
 
+#include "cli_common.hpp"
+
 #include <catageo/camera.hpp>
 #include <catageo/planning.hpp>
 
@@ -41,6 +43,12 @@ void checkImageSize(const cv::Mat& image, const std::string& path, const Unified
 cv::Mat readCameraImage(const std::string& path, const UnifiedCamera& camera);
 /// Reads a mask (8-bit, one channel) of the calibration's size, the same way.
 cv::Mat readCameraMask(const std::string& path, const UnifiedCamera& camera);
+
+/// The free-space mask of a command's input: `mask` read as by
+/// readCameraMask, or else the free space extracted from `image`; -v says
+/// which. `sub` names the command in messages.
+cv::Mat readFreeSpaceMask(const std::string& image, const std::string& mask, const UnifiedCamera& camera,
+                          const CalibrationArgs& calib, const Common& common, const std::string& sub);
 
 /// "sphere", "floor", "euclidean" to PathMetric; "riemannian" = floor when
 /// the calibration has floor_height, else sphere.
