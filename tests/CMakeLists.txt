@@ -31,7 +31,7 @@ include(GoogleTest)
 gtest_discover_tests(catageo_tests DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 600)
 
 if(CATAGEO_BUILD_TOOLS)
-  add_executable(catageo_cli_tests test_cli.cpp test_cli_commands.cpp test_cli_map.cpp test_run.cpp test_bad_input.cpp)
+  add_executable(catageo_cli_tests test_cli.cpp test_cli_commands.cpp test_cli_map.cpp test_cli_pictures.cpp test_run.cpp test_bad_input.cpp)
   find_package(nlohmann_json 3 REQUIRED)
   find_package(OpenCV 4 REQUIRED COMPONENTS videoio)
   target_link_libraries(catageo_cli_tests PRIVATE catageo::catageo opencv_imgcodecs opencv_imgproc opencv_videoio

@@ -22,7 +22,7 @@ namespace {
 
 const std::string kScene = kSamples + "/scenes/obstacles_indoor_parabolic";
 const std::string kSmall = " --calib " + kSmallCamera;
-const std::vector<std::string> kCommands = {"camera", "distance", "freespace", "plan", "birdseye", "panorama", "map", "run"};
+const std::vector<std::string> kCommands = {"camera", "distance", "freespace", "plan", "birdseye", "panorama", "view", "map", "run"};
 
 size_t lines(const std::string& s) { return static_cast<size_t>(std::count(s.begin(), s.end(), '\n')); }
 
@@ -34,8 +34,8 @@ TEST_F(Cli, UsageErrorsNameTheWordInOneLineWithTheCommand) {
   };
   for (const Case& c : {
            Case{"foo", "catageo: unknown command 'foo' (commands: camera, distance, freespace, plan, birdseye, panorama, "
-                       "map, run); see 'catageo --help'\n"},
-           Case{"", "catageo: no command given (camera, distance, freespace, plan, birdseye, panorama, map, run); see "
+                       "view, map, run); see 'catageo --help'\n"},
+           Case{"", "catageo: no command given (camera, distance, freespace, plan, birdseye, panorama, view, map, run); see "
                     "'catageo --help'\n"},
            Case{"plan --mask m.png --metrc floor" + kSmall + kSmallStartGoal + " -o p.json",
                 "catageo plan: unknown option '--metrc' (did you mean --metric?); see 'catageo plan --help'\n"},

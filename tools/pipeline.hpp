@@ -62,12 +62,41 @@ nlohmann::json pathJson(const PlannedPath& path);
 /// velocity_profile): the figures of a path, for summaries.
 nlohmann::json pathSummaryJson(const nlohmann::json& path_json);
 
-/// A float map coloured (NaN black) with paths drawn on it, for people.
+/// The unit of a metric's lengths: "m" (floor), "rad" (sphere), "px".
+const char* metricUnit(PathMetric metric);
+
+/// The colour-bar labels of F1 and F2 in a metric: "clearance F1 [m]",
+/// "weighted distance F2 [m]" (rad, px).
+std::string clearanceLabel(PathMetric metric);
+std::string potentialLabel(PathMetric metric);
+
+/// A float map coloured with viridis (NaN black), paths drawn on it as by
+/// drawPaths, and a colour bar appended on the right: `label` (what the
+/// map is, with its unit) and the values at its ends. The map's pixels
+/// keep their coordinates.
 cv::Mat colourMap(const cv::Mat& map, const std::vector<std::vector<cv::Point2d>>& paths,
-                  const std::vector<cv::Scalar>& colours);
-/// Paths drawn over an image (grey masks are expanded to colour).
+                  const std::vector<cv::Scalar>& colours, const std::string& label);
+
+/// Paths drawn over an image (grey masks are expanded to colour): each a
+/// polyline in its colour, its start a green disc, its goal a magenta
+/// square, and a legend in the top-left corner naming the paths by their
+/// colour (kRiemannianColour "Riemannian", kEuclideanColour "Euclidean")
+/// and the two markers.
 cv::Mat drawPaths(const cv::Mat& image, const std::vector<std::vector<cv::Point2d>>& paths,
                   const std::vector<cv::Scalar>& colours);
+/// The same for paths in pieces (a view's seam cuts them): one polyline
+/// per piece, the start at the first piece's first point, the goal at the
+/// last piece's last point; nothing is drawn between pieces.
+cv::Mat drawPaths(const cv::Mat& image, const std::vector<std::vector<std::vector<cv::Point2d>>>& paths,
+                  const std::vector<cv::Scalar>& colours);
+
+/// A scale bar in metres (1, 2 or 5 times a power of ten, about a fifth of
+/// the width) drawn in the bottom-left corner of a bird's-eye picture of
+/// `px_per_m` pixels per metre (grey images are expanded to colour).
+cv::Mat withScaleBar(const cv::Mat& picture, double px_per_m);
+
+/// The colours (BGR) of the start and goal markers.
+extern const cv::Scalar kStartColour, kGoalColour;
 
 /// Colours of the Riemannian and Euclidean paths (BGR): red and blue, as in
 /// the paper's figures.

@@ -127,15 +127,15 @@ FrameResult processFrame(const UnifiedCamera& cam, const cv::Mat& image, const F
     const cv::Mat f1r = riemannian.clearanceMap(), f1e = euclidean.clearanceMap();  // rasterised once
     add("mask.png", [&] { return free.mask; });
     add("colour_distance.tiff", [&] { return free.distance; });
-    add("colour_distance.png", [&] { return colourMap(free.distance, {}, {}); });
+    add("colour_distance.png", [&] { return colourMap(free.distance, {}, {}, "colour distance Dc"); });
     add("clearance_riemannian.tiff", [&] { return f1r; });
-    add("clearance_riemannian.png", [&] { return colourMap(f1r, {pr.pixels}, {kRiemannianColour}); });
+    add("clearance_riemannian.png", [&] { return colourMap(f1r, {pr.pixels}, {kRiemannianColour}, clearanceLabel(pr.metric)); });
     add("clearance_euclidean.tiff", [&] { return f1e; });
-    add("clearance_euclidean.png", [&] { return colourMap(f1e, {pe.pixels}, {kEuclideanColour}); });
+    add("clearance_euclidean.png", [&] { return colourMap(f1e, {pe.pixels}, {kEuclideanColour}, clearanceLabel(pe.metric)); });
     add("potential_riemannian.tiff", [&] { return f2r; });
-    add("potential_riemannian.png", [&] { return colourMap(f2r, {pr.pixels}, {kRiemannianColour}); });
+    add("potential_riemannian.png", [&] { return colourMap(f2r, {pr.pixels}, {kRiemannianColour}, potentialLabel(pr.metric)); });
     add("potential_euclidean.tiff", [&] { return f2e; });
-    add("potential_euclidean.png", [&] { return colourMap(f2e, {pe.pixels}, {kEuclideanColour}); });
+    add("potential_euclidean.png", [&] { return colourMap(f2e, {pe.pixels}, {kEuclideanColour}, potentialLabel(pe.metric)); });
     add("paths.png", [&] { return drawPaths(image, both, colours); });
   }
   if ((o.outputs & kViews) && floor) {
@@ -145,16 +145,16 @@ FrameResult processFrame(const UnifiedCamera& cam, const cv::Mat& image, const F
     birdseyeMaps(cam, fp, bs, o.birdseye_scale, mx, my);
     const std::vector<std::vector<cv::Point2d>> top = {pathToBirdseye(pr.pixels, cam, fp, bs, o.birdseye_scale),
                                                        pathToBirdseye(pe.pixels, cam, fp, bs, o.birdseye_scale)};
-    add("birdseye.png", [&] { return drawPaths(remapView(image, mx, my), top, colours); });
+    add("birdseye.png", [&] { return withScaleBar(drawPaths(remapView(image, mx, my), top, colours), o.birdseye_scale); });
     add("birdseye_clearance.png",
-        [&] { return colourMap(remapView(riemannian.floorClearanceMap(), mx, my), top, colours); });
+        [&] { return withScaleBar(colourMap(remapView(riemannian.floorClearanceMap(), mx, my), top, colours, "floor clearance F1 [m]"), o.birdseye_scale); });
   }
   if (o.outputs & kViews) {
     const cv::Size ps = o.panorama_size;
     cv::Mat mx, my;
     panoramaMaps(cam, ps, mx, my);
     add("panorama.png", [&] {
-      return drawPaths(remapView(image, mx, my), {pathToPanorama(pr.pixels, cam, ps), pathToPanorama(pe.pixels, cam, ps)},
+      return drawPaths(remapView(image, mx, my), {pathToPanoramaPieces(pr.pixels, cam, ps), pathToPanoramaPieces(pe.pixels, cam, ps)},
                        colours);
     });
   }
