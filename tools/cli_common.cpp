@@ -2,6 +2,7 @@
 #include "cli_common.hpp"
 
 #include <catageo/error.hpp>
+#include <catageo/freespace.hpp>
 #include <catageo/mesh.hpp>
 #include <catageo/planning.hpp>
 
@@ -221,6 +222,22 @@ int guarded(const std::string& sub, const Action& action) {
     error(sub, std::string("internal error: ") + e.what());
     return kInternal;
   }
+}
+
+cv::Mat readFreeSpaceMask(const std::string& image, const std::string& mask, const UnifiedCamera& camera,
+                          const CalibrationArgs& calib, const Common& common, const std::string& sub) {
+  if (!mask.empty()) {
+    const cv::Mat free = readCameraMask(mask, camera);
+    verbose(common, sub, "read " + mask + ": " + std::to_string(cv::countNonZero(free)) + " free pixels");
+    return free;
+  }
+  checkPixelGridFits(camera, calib.path);
+  const FreeSpace fs = extractFreeSpace(readCameraImage(image, camera), camera);
+  for (const std::string& w : fs.warnings) warn(common, sub, w);
+  verbose(common, sub, "free space of " + image + ": " + std::to_string(cv::countNonZero(fs.mask)) +
+                           " pixels, threshold " + std::to_string(fs.threshold) + " (" +
+                           toString(fs.threshold_method) + "), " + std::to_string(fs.seconds) + " s");
+  return fs.mask;
 }
 
 }  // namespace catageo::cli

@@ -89,6 +89,12 @@ CLI::Validator tupleValidator(size_t n);
 void error(const std::string& sub, const std::string& message);
 /// The same unless -q.
 void info(const Common& c, const std::string& sub, const std::string& message);
+/// The free-space mask of a command's input: `mask` read as by
+/// readCameraMask, or else the free space extracted from `image`, its
+/// warnings printed; -v says which. `sub` names the command in messages.
+cv::Mat readFreeSpaceMask(const std::string& image, const std::string& mask, const UnifiedCamera& camera,
+                          const CalibrationArgs& calib, const Common& common, const std::string& sub);
+
 /// "catageo SUB: warning: message", unless -q: what a user should know
 /// even without -v (a fallback rule, a calibration missing something).
 void warn(const Common& c, const std::string& sub, const std::string& message);

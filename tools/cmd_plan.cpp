@@ -43,20 +43,7 @@ int run(const PlanCommand& o) {
   // Start and goal are checked before the free space is extracted.
   const PlanPoint start = planPoint("start", o.start, o.start_m, cam, o.calib.path);
   const PlanPoint goal = planPoint("goal", o.goal, o.goal_m, cam, o.calib.path);
-  cv::Mat free;
-  if (!o.mask.empty()) {
-    free = readCameraMask(o.mask, cam);
-    verbose(o.common, "plan", "read " + o.mask + ": " + std::to_string(cv::countNonZero(free)) + " free pixels");
-  } else {
-    checkPixelGridFits(cam, o.calib.path);
-    const cv::Mat image = readCameraImage(o.image, cam);
-    const FreeSpace fs = extractFreeSpace(image, cam);
-    for (const std::string& w : fs.warnings) warn(o.common, "plan", w);
-    free = fs.mask;
-    verbose(o.common, "plan", "free space of " + o.image + ": " + std::to_string(cv::countNonZero(free)) +
-                                  " pixels, threshold " + std::to_string(fs.threshold) + " (" +
-                                  toString(fs.threshold_method) + "), " + std::to_string(fs.seconds) + " s");
-  }
+  const cv::Mat free = readFreeSpaceMask(o.image, o.mask, cam, o.calib, o.common, "plan");
   PlanningOptions po;
   po.metric = pathMetricOf(o.metric, cam);
   po.saturation = o.saturation;
