@@ -230,3 +230,35 @@ TEST_F(Cli, MapRefusesBadInputWithOneLineAndWritesNothing) {
     EXPECT_EQ(yamlField(slurp(path("m.yaml")), "image"), "m.pgm");
   }
 }
+
+TEST_F(Cli, RunWritesTheMapOfEachFrameAsMapDoes) {
+  // `run --outputs map`: the same files as `catageo map` of the frame (the
+  // disc test above checks what they say), their figures in the report.
+  Outcome o = run("map " + kSmallImage + " --calib " + kSmallCamera + " --resolution 0.1 --size 60x50 -o m.yaml");
+  ASSERT_EQ(o.code, 0) << o.err;
+  o = run("run " + kSmallImage + " --calib " + kSmallCamera + kSmallStartGoal +
+          " --outputs report,map --map-resolution 0.1 --map-size 60x50 --outdir out -q");
+  ASSERT_EQ(o.code, 0) << o.err;
+  EXPECT_EQ(slurp(path("out/map.pgm")), slurp(path("m.pgm")));
+  const std::string yaml = slurp(path("out/map.yaml"));
+  EXPECT_NE(yaml.find("image: map.pgm"), std::string::npos) << yaml;
+  EXPECT_EQ(yaml.substr(yaml.find("resolution")), slurp(path("m.yaml")).substr(slurp(path("m.yaml")).find("resolution")));
+  const nlohmann::json report = nlohmann::json::parse(slurp(path("out/report.json")));
+  const nlohmann::json& frame = report.contains("frames") ? report["frames"][0] : report;
+  EXPECT_EQ(frame["map"]["width"], 60);
+  EXPECT_EQ(frame["map"]["free_cells"].get<int>() + frame["map"]["occupied_cells"].get<int>() +
+                frame["map"]["unknown_cells"].get<int>(),
+            60 * 50);
+  // An existing map is found before the work, and nothing else is written.
+  o = run("run " + kSmallImage + " --calib " + kSmallCamera + kSmallStartGoal + " --outputs map --outdir out");
+  EXPECT_EQ(o.code, 73) << o.err;
+  EXPECT_NE(o.err.find("out/map.yaml: exists (use --overwrite to replace it)"), std::string::npos) << o.err;
+  // Without floor_height there are no metres to lay the map in.
+  std::string calib = slurp(kSmallCamera);
+  calib = std::regex_replace(calib, std::regex("floor_height:[^\n]*\n"), "");
+  std::ofstream(path("nofloor.yaml")) << calib;
+  o = run("run " + kSmallImage + " --calib nofloor.yaml" + kSmallStartGoal + " --outputs report,map --outdir out2");
+  EXPECT_EQ(o.code, 65) << o.err;
+  EXPECT_NE(o.err.find("field 'floor_height': missing: the map output"), std::string::npos) << o.err;
+  EXPECT_FALSE(fs::exists(path("out2/map.yaml")));
+}

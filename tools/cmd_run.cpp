@@ -45,6 +45,8 @@ struct RunCommand {
   std::string metric = "riemannian";
   double saturation_m = 1.0, max_speed = 1.0, step_m = 0.05;
   std::string birdseye_size = "800x800";
+  std::string map_size = "200x200";
+  double map_resolution = 0.05;
   std::string outputs = "report,paths,maps,pictures,views";
   double scale = 100.0;
   int threads = 1;
@@ -441,6 +443,9 @@ Outcome work(const Context& ctx, const Frame& f) {
       }
     }
     nlohmann::json report = std::move(result.report);
+    if (outputs & kMap)
+      report["map"] = writeFrameMap((dir / "map.yaml").string(), result.free_mask, ctx.camera, ctx.settings.map,
+                                    ctx.o.overwrite);
     for (const auto& w : report["free_space"]["warnings"]) out.warnings.push_back(f.source + ": " + w.get<std::string>());
     report["input"] = r["input"];
     report["outdir"] = r["outdir"];
@@ -487,6 +492,11 @@ int run(const RunCommand& o) {
   settings.birdseye_scale = o.scale;
   settings.birdseye_size = parseSize(o.birdseye_size, "--birdseye-size");
   settings.outputs = outputs;
+  settings.map.resolution = o.map_resolution;
+  settings.map.size = parseSize(o.map_size, "--map-size");
+  if ((outputs & kMap) && !(cam.parameters().floor_height > 0.0))
+    throw DataError(o.calib.path, "floor_height", "missing: the map output lays the free space on the floor in "
+                                                  "metres, which needs the viewpoint's height above the floor");
   std::vector<Input> inputs = listInputs(o);
   const bool one_file = o.inputs.size() == 1 && inputs.size() == 1 && !fs::is_directory(o.inputs[0]);
   nameFolders(inputs, one_file);
@@ -619,7 +629,7 @@ void addRunCommand(CLI::App& app, int& exit_code) {
       "and the float TIFFs of the colour distance and of the clearance (F1) and potential (F2) of "
       "both planners; 'pictures' those maps as colour PNG with the paths drawn (Riemannian red, "
       "Euclidean blue) and the paths on the image; 'views' bird's-eye and panoramic views; "
-      "'paths' both paths as JSON (and CSV with floor_height, as 'plan --csv'); 'report' report.json: every frame's clearance comparison and "
+      "'paths' both paths as JSON (and CSV with floor_height, as 'plan --csv'); 'map' (not in the default, needs floor_height) map.yaml and map.pgm, the ROS map_server occupancy map of the free space as 'catageo map' writes it (--map-resolution, --map-size); 'report' report.json: every frame's clearance comparison and "
       "per-stage seconds, and the run's frames per second. One image writes into DIR; otherwise "
       "each image gets a folder named after it (made unique) and each video frame a folder "
       "frame_NNNNN. A frame that fails (a corrupt image or video frame, no path) is reported and "
@@ -636,7 +646,7 @@ void addRunCommand(CLI::App& app, int& exit_code) {
   addPlanPointOptions(*sub, o->start, o->start_m, o->goal, o->goal_m);
   addRobotPlanningOptions(*sub, o->saturation_m, o->max_speed, o->step_m);
   sub->add_option("--outdir", o->outdir, "Output folder")->required();
-  sub->add_option("--outputs", o->outputs, "What to write: a comma-separated list of report, paths, maps, pictures, views")
+  sub->add_option("--outputs", o->outputs, "What to write: a comma-separated list of report, paths, maps, pictures, views, map")
       ->capture_default_str();
   sub->add_option("--threads", o->threads, "Frames processed at once")->check(CLI::Range(1, 64))->capture_default_str();
   sub->add_option("--metric", o->metric, "Riemannian planner's metric: riemannian (floor if known, else sphere), sphere or floor")
@@ -644,6 +654,10 @@ void addRunCommand(CLI::App& app, int& exit_code) {
       ->capture_default_str();
   sub->add_option("--scale", o->scale, "Bird's-eye pixels per metre")->check(CLI::PositiveNumber)->capture_default_str();
   sub->add_option("--birdseye-size", o->birdseye_size, "Bird's-eye size WxH")->capture_default_str();
+  sub->add_option("--map-resolution", o->map_resolution, "The map output's cell side [m]")
+      ->check(CLI::Range(0.001, 100.0))
+      ->capture_default_str();
+  sub->add_option("--map-size", o->map_size, "The map output's size WxH in cells")->capture_default_str();
   sub->add_flag("--overwrite", o->overwrite, "Replace existing outputs");
   addCommonOptions(*sub, o->common);
   sub->callback([o, &exit_code] { exit_code = guarded("run", [o] { return run(*o); }); });

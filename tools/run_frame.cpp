@@ -5,6 +5,7 @@
 
 #include <catageo/error.hpp>
 #include <catageo/freespace.hpp>
+#include <catageo/occupancy.hpp>
 #include <catageo/planning.hpp>
 #include <catageo/views.hpp>
 
@@ -18,7 +19,7 @@ namespace {
 
 // The --outputs words, in the order of the help.
 const std::vector<std::pair<std::string, Output>> kOutputWords = {
-    {"report", kReport}, {"paths", kPaths}, {"maps", kMaps}, {"pictures", kPictures}, {"views", kViews}};
+    {"report", kReport}, {"paths", kPaths}, {"maps", kMaps}, {"pictures", kPictures}, {"views", kViews}, {"map", kMap}};
 
 // Every image file a frame may get, the output that asks for it, and
 // whether it needs the floor (the bird's-eye views).
@@ -86,6 +87,7 @@ std::vector<std::string> frameOutputFiles(const FrameSettings& o, const UnifiedC
     if (wanted(f.name, o, cam)) files.push_back(f.name);
   if (o.outputs & kPaths) files.insert(files.end(), {"path_riemannian.json", "path_euclidean.json"});
   if ((o.outputs & kPaths) && hasFloor(cam)) files.insert(files.end(), {"path_riemannian.csv", "path_euclidean.csv"});
+  if (o.outputs & kMap) files.insert(files.end(), {"map.yaml", occupancyImagePath("map.yaml")});
   if (o.outputs & kReport) files.push_back("report.json");
   return files;
 }
@@ -119,6 +121,7 @@ FrameResult processFrame(Navigator& navigator, const cv::Mat& image, const Frame
   auto t = Clock::now();
   const FreeSpace free = navigator.freeSpace(image);
   stages["freespace"] = secondsSince(t);
+  result.free_mask = free.mask;
 
   // One mesh of the free space for both planners.
   t = Clock::now();

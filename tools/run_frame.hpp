@@ -10,6 +10,7 @@
 #include <catageo/camera.hpp>
 #include <catageo/navigator.hpp>
 
+#include "map_output.hpp"
 #include "pipeline.hpp"
 
 #include <nlohmann/json.hpp>
@@ -30,7 +31,9 @@ enum Output : unsigned {
   kMaps = 1u << 2,      ///< mask.png and the float TIFFs (colour distance, F1, F2)
   kPictures = 1u << 3,  ///< colour PNGs of the maps with the paths, paths.png
   kViews = 1u << 4,     ///< birdseye.png, birdseye_clearance.png, panorama.png
+  kMap = 1u << 5,       ///< map.yaml and map.pgm: the ROS map_server occupancy map (needs floor_height)
 };
+/// Everything but the occupancy map, which needs floor_height.
 constexpr unsigned kAllOutputs = kReport | kPaths | kMaps | kPictures | kViews;
 
 /// "report,paths,..." to Output bits; throws InvalidArgument naming an
@@ -49,12 +52,14 @@ struct FrameSettings {
   cv::Size birdseye_size{800, 800};
   cv::Size panorama_size{1440, 240};
   unsigned outputs = kAllOutputs;       ///< Output bits: what to make besides the plans
+  MapSettings map;                      ///< the occupancy map's grid (the map output)
 };
 
 struct FrameResult {
   std::vector<std::pair<std::string, cv::Mat>> images;  ///< output file name, image or float map (those asked for)
   nlohmann::json path_riemannian, path_euclidean;        ///< pathJson of both plans
   std::string csv_riemannian, csv_euclidean;             ///< pathCsv of both (with `paths` and floor_height)
+  cv::Mat free_mask;                                     ///< the free space (CV_8U, 255 = free)
   nlohmann::json report;  ///< comparison, free space, per-stage seconds (without writing)
 };
 
