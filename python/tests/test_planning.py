@@ -321,3 +321,17 @@ def test_a_plan_may_start_at_the_robot(parabolic, free):
     np.testing.assert_allclose(p.pixels[0], robot, atol=1e-9)
     np.testing.assert_allclose(p.path_m[0], (0.0, 0.0), atol=1e-9)  # the robot frame's origin
     assert p.s_m[-1] == pytest.approx(p.length_m, rel=1e-6)
+
+
+def test_clearance_next_to_the_robot_is_to_the_obstacles_with_extracted_free_space(parabolic, hall_image, hall_label):
+    # Extracted free space starts a few pixels outside the blind spot (seed
+    # ring, safety margin); that gap must not become an outline around the
+    # robot: the clearance at the robot is the floor distance to the
+    # obstacles and the floor they hide, as the ray-traced label has it.
+    free = catageo.free_space(hall_image, parabolic).mask
+    robot = catageo.robot_pixel(parabolic)
+    space = catageo.FreeSpaceMesh(free, parabolic)
+    exact, _ = label_clearance(parabolic, hall_label, floor_of(parabolic, [robot]))
+    assert space.clearance_at([robot], "floor")[0] == pytest.approx(exact[0], abs=0.05)
+    path = catageo.PathPlanner(space).plan(robot, GOAL)
+    assert path.clearance_m[0] == pytest.approx(exact[0], abs=0.05)
