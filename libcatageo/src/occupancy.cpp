@@ -3,6 +3,8 @@
 #include <catageo/io.hpp>
 #include <catageo/occupancy.hpp>
 
+#include "footprint.hpp"
+
 #include <algorithm>
 #include <cctype>
 #include <cmath>
@@ -142,7 +144,8 @@ OccupancyGrid occupancyGrid(cv::InputArray free_mask, const UnifiedCamera& camer
   if (options.footprint != OccupancyGrid::kFree && options.footprint != OccupancyGrid::kUnknown)
     throw InvalidArgument("occupancy grid: the footprint must be free (0) or unknown (-1)");
   if (!(floor.height > 0.0)) throw InvalidArgument("occupancy grid: the floor height must be > 0 m");
-  const cv::Mat mask = checkedMask(free_mask, camera);
+  // The gap between extracted free space and the footprint is no obstacle.
+  const cv::Mat mask = detail::joinFootprint(checkedMask(free_mask, camera) != 0, camera.robotFootprint());
   const cv::Mat body = camera.parameters().body_mask;  // validated by the camera: CV_8U of its size, or empty
 
   OccupancyGrid grid;

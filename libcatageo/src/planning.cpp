@@ -2,6 +2,7 @@
 #include <catageo/metric.hpp>
 #include <catageo/planning.hpp>
 
+#include "footprint.hpp"
 #include "nearest.hpp"
 
 #include <opencv2/imgproc.hpp>
@@ -27,24 +28,6 @@ const char* toString(PathMetric metric) {
 PlanningError::PlanningError(Reason reason, const std::string& what) : Error(what), reason_(reason) {}
 
 namespace {
-
-// The free space with the robot's footprint, as one region. Free space
-// extracted from an image starts a few pixels outside the footprint (its
-// seed ring, its safety margin): left so, that thin ring would be an
-// outline around the robot, and every clearance near it would be measured
-// to the robot itself. Gaps up to 2 kFootprintGap px wide next to the
-// footprint are closed; nowhere else is the free space changed.
-constexpr int kFootprintGap = 3;
-
-cv::Mat planningRegion(const cv::Mat& free, const cv::Mat& footprint) {
-  cv::Mat region = free | footprint;
-  if (cv::countNonZero(footprint) == 0) return region;
-  const cv::Mat disc = cv::getStructuringElement(cv::MORPH_ELLIPSE, {2 * kFootprintGap + 1, 2 * kFootprintGap + 1});
-  cv::Mat closed, near;
-  cv::morphologyEx(region, closed, cv::MORPH_CLOSE, disc, {-1, -1}, 1, cv::BORDER_CONSTANT, 0);
-  cv::dilate(footprint, near, disc, {-1, -1}, 2, cv::BORDER_CONSTANT, 0);
-  return region | (closed & near);
-}
 
 constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
 
@@ -179,7 +162,7 @@ FreeSpaceMesh::FreeSpaceMesh(cv::InputArray free_mask, const UnifiedCamera& came
   const cv::Mat footprint = camera.robotFootprint();
   if (cv::countNonZero((m != 0) & camera.domainMask()) == 0)
     throw PlanningError(PlanningError::Reason::EmptyFreeSpace, "the free space is empty");
-  const cv::Mat free = planningRegion((m != 0) & camera.domainMask(), footprint);
+  const cv::Mat free = detail::joinFootprint((m != 0) & camera.domainMask(), footprint);
   try {
     impl_->mesh = meshFromMask(free, options);
   } catch (const SizeLimitError&) {

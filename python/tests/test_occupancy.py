@@ -232,3 +232,19 @@ def test_bad_input_is_refused(parabolic):
     disc = disc_mask(parabolic.parameters, 1.0)
     np.testing.assert_array_equal(catageo.occupancy_grid(disc > 0, parabolic, floor, size=(60, 60)).cells,
                                   catageo.occupancy_grid(disc, parabolic, floor, size=(60, 60)).cells)
+
+
+def test_extracted_free_space_is_free_up_to_the_robot(parabolic, hall_image):
+    # Free space extracted from the hall's render starts a few pixels outside
+    # the blind spot; that gap is no obstacle: the nearest obstacle, the box,
+    # stands 0.9 m from the robot (the scene's JSON), so no cell within 0.7 m
+    # of it is occupied, and the cells around the footprint are free.
+    free = catageo.free_space(hall_image, parabolic).mask
+    grid = catageo.occupancy_grid(free, parabolic, catageo.FloorPlane.of(parabolic), resolution=0.05, size=(200, 200))
+    rows, cols = np.mgrid[:200, :200]
+    centres = np.array([grid.cell_centre(int(r), int(c)) for r, c in zip(rows.ravel(), cols.ravel())]).reshape(200, 200, 2)
+    rho = np.hypot(centres[..., 0], centres[..., 1])
+    near = rho < 0.7
+    assert not (grid.cells[near] == catageo.OccupancyGrid.OCCUPIED).any()
+    ring = (rho > 0.4) & (rho < 0.6)
+    assert (grid.cells[ring] == catageo.OccupancyGrid.FREE).mean() > 0.95
