@@ -17,6 +17,7 @@ add_executable(catageo_tests
   test_threads.cpp
   test_io.cpp
   test_decode_guard.cpp
+  test_nearest.cpp
   ${PROJECT_SOURCE_DIR}/libcatageo/src/decode_guard.cpp  # internal: tested from its source
 )
 find_package(nlohmann_json 3 REQUIRED)  # the scenes' JSON

@@ -13,6 +13,7 @@
 #include <algorithm>
 #include <cmath>
 #include <limits>
+#include <mutex>
 #include <sstream>
 #include <vector>
 
@@ -92,7 +93,14 @@ UnifiedCamera::UnifiedCamera(const CameraParameters& p) : p_(p) {
           "forward_angle must be in [-360, 360] degrees (got " + num(p.forward_angle) + ")");
   // The camera's own copy, 0/255: nobody else can change it afterwards.
   if (!p.body_mask.empty()) p_.body_mask = p.body_mask != 0;
+  masks_ = std::make_shared<Masks>();
 }
+
+struct UnifiedCamera::Masks {
+  std::once_flag domain_once, footprint_once, core_once, robot_once;
+  cv::Mat domain, footprint, robot;
+  double core = 0.0;
+};
 
 UnifiedCamera UnifiedCamera::fromMirror(const MirrorGeometry& mirror, double lens_scale,
                                         cv::Size image_size, cv::Point2d principal_point,
@@ -328,27 +336,40 @@ double UnifiedCamera::horizonRadius() const {
   return radius(cv::Point2d(u[0], u[1]));
 }
 
+// The masks are made once per camera (a frame loop asks for them every
+// frame) and handed out as copies, which callers may change.
 cv::Mat UnifiedCamera::domainMask() const {
-  cv::Mat mask(p_.image_size, CV_8U);
-  for (int y = 0; y < mask.rows; ++y) {
-    uchar* row = mask.ptr<uchar>(y);
-    for (int x = 0; x < mask.cols; ++x) row[x] = inMirror(cv::Point2d(x, y)) ? 255 : 0;
-  }
-  return mask;
+  std::call_once(masks_->domain_once, [&] {
+    cv::Mat mask(p_.image_size, CV_8U);
+    for (int y = 0; y < mask.rows; ++y) {
+      uchar* row = mask.ptr<uchar>(y);
+      for (int x = 0; x < mask.cols; ++x) row[x] = inMirror(cv::Point2d(x, y)) ? 255 : 0;
+    }
+    masks_->domain = mask;
+  });
+  return masks_->domain.clone();
 }
 
 cv::Mat UnifiedCamera::footprintMask() const {
-  cv::Mat mask(p_.image_size, CV_8U, cv::Scalar(0));
-  if (p_.blind_radius > 0.0)
-    for (int y = 0; y < mask.rows; ++y) {
-      uchar* row = mask.ptr<uchar>(y);
-      for (int x = 0; x < mask.cols; ++x) row[x] = radius(cv::Point2d(x, y)) <= p_.blind_radius ? 255 : 0;
-    }
-  if (!p_.body_mask.empty()) mask.setTo(255, p_.body_mask != 0);
-  return mask;
+  std::call_once(masks_->footprint_once, [&] {
+    cv::Mat mask(p_.image_size, CV_8U, cv::Scalar(0));
+    if (p_.blind_radius > 0.0)
+      for (int y = 0; y < mask.rows; ++y) {
+        uchar* row = mask.ptr<uchar>(y);
+        for (int x = 0; x < mask.cols; ++x) row[x] = radius(cv::Point2d(x, y)) <= p_.blind_radius ? 255 : 0;
+      }
+    if (!p_.body_mask.empty()) mask.setTo(255, p_.body_mask != 0);
+    masks_->footprint = mask;
+  });
+  return masks_->footprint.clone();
 }
 
 double UnifiedCamera::footprintCoreRadius() const {
+  std::call_once(masks_->core_once, [&] { masks_->core = computeFootprintCoreRadius(); });
+  return masks_->core;
+}
+
+double UnifiedCamera::computeFootprintCoreRadius() const {
   if (p_.body_mask.empty()) return p_.blind_radius;
   const cv::Mat footprint = footprintMask();
   const int rmax = static_cast<int>(std::ceil(effectiveRimRadius()));
@@ -369,15 +390,19 @@ double UnifiedCamera::footprintCoreRadius() const {
 }
 
 cv::Mat UnifiedCamera::robotFootprint() const {
-  cv::Mat mask = footprintMask();
-  if (p_.body_mask.empty()) return mask;
-  const double core = footprintCoreRadius() + 1.0;
-  for (int y = 0; y < mask.rows; ++y) {
-    uchar* row = mask.ptr<uchar>(y);
-    for (int x = 0; x < mask.cols; ++x)
-      if (row[x] && radius(cv::Point2d(x, y)) > core) row[x] = 0;
-  }
-  return mask;
+  std::call_once(masks_->robot_once, [&] {
+    cv::Mat mask = footprintMask();
+    if (!p_.body_mask.empty()) {
+      const double core = footprintCoreRadius() + 1.0;
+      for (int y = 0; y < mask.rows; ++y) {
+        uchar* row = mask.ptr<uchar>(y);
+        for (int x = 0; x < mask.cols; ++x)
+          if (row[x] && radius(cv::Point2d(x, y)) > core) row[x] = 0;
+      }
+    }
+    masks_->robot = mask;
+  });
+  return masks_->robot.clone();
 }
 
 namespace detail {

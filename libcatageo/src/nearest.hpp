@@ -61,12 +61,19 @@ class NearestPoints {
   double nearestSquared(const Point& q, int* nearest = nullptr) const {
     double best = std::numeric_limits<double>::infinity();
     if (points_.empty()) return best;
+    // Search from q's projection q' onto the grid's box: for any point p
+    // in the box |p - q|^2 >= |p - q'|^2 + |q - q'|^2, and points beyond
+    // shell r around q''s cell are at least r cells from q'. (Also keeps
+    // the cell indices of far queries within int.)
     std::array<int, D> c;
-    for (int k = 0; k < D; ++k) c[k] = static_cast<int>(std::floor((q[k] - lo_[k]) / cell_));
-    // Shells of Chebyshev radius r around q's cell; points beyond shell r
-    // are at least r cells away.
+    double off2 = 0.0;
     int reach = 0;
-    for (int k = 0; k < D; ++k) reach = std::max({reach, std::abs(c[k]) + 1, std::abs(c[k] - dims_[k]) + 1});
+    for (int k = 0; k < D; ++k) {
+      const double qk = std::clamp(q[k], lo_[k], lo_[k] + dims_[k] * cell_);
+      off2 += (q[k] - qk) * (q[k] - qk);
+      c[k] = std::clamp(static_cast<int>(std::floor((qk - lo_[k]) / cell_)), 0, dims_[k] - 1);
+      reach = std::max({reach, c[k] + 1, dims_[k] - c[k]});
+    }
     for (int r = 0; r <= reach; ++r) {
       visitShell(c, r, [&](size_t cell) {
         for (size_t i = offset_[cell]; i < offset_[cell + 1]; ++i) {
@@ -80,7 +87,7 @@ class NearestPoints {
         }
       });
       const double bound = r * cell_;
-      if (best <= bound * bound) break;
+      if (best <= bound * bound + off2) break;
     }
     return best;
   }
@@ -97,27 +104,44 @@ class NearestPoints {
     return i;
   }
   // Calls f(cell) for the cells of the grid at Chebyshev distance exactly r
-  // from c (which may lie outside the grid).
+  // from c (a cell of the grid): the shell's faces, each cell
+  // once, so a shell costs O(r^(D-1)) and not the O(r^D) of its cube.
   template <class F>
   void visitShell(const std::array<int, D>& c, int r, F&& f) const {
-    std::array<int, D> lo, hi, i;
-    for (int k = 0; k < D; ++k) {
-      lo[k] = std::max(c[k] - r, 0);
-      hi[k] = std::min(c[k] + r, dims_[k] - 1);
-      if (lo[k] > hi[k]) return;
+    if (r == 0) {
+      for (int k = 0; k < D; ++k)
+        if (c[k] < 0 || c[k] >= dims_[k]) return;
+      f(cellIndex(c));
+      return;
     }
-    i = lo;
-    for (;;) {
-      bool on_shell = false;
-      for (int k = 0; k < D; ++k) on_shell = on_shell || std::abs(i[k] - c[k]) == r;
-      if (on_shell) f(cellIndex(i));
-      int k = 0;
-      for (; k < D; ++k) {
-        if (++i[k] <= hi[k]) break;
-        i[k] = lo[k];
+    for (int k = 0; k < D; ++k)
+      for (int side = -1; side <= 1; side += 2) {
+        // The face i[k] = c[k] + side r; axes before k leave out their own
+        // faces' cells, which those faces visit.
+        std::array<int, D> lo, hi;
+        bool empty = false;
+        for (int j = 0; j < D; ++j) {
+          if (j == k) {
+            lo[j] = hi[j] = c[k] + side * r;
+          } else {
+            const int inset = j < k ? 1 : 0;
+            lo[j] = std::max(c[j] - r + inset, 0);
+            hi[j] = std::min(c[j] + r - inset, dims_[j] - 1);
+          }
+          empty = empty || lo[j] > hi[j] || lo[j] < 0 || hi[j] >= dims_[j];
+        }
+        if (empty) continue;
+        std::array<int, D> i = lo;
+        for (;;) {
+          f(cellIndex(i));
+          int j = 0;
+          for (; j < D; ++j) {
+            if (++i[j] <= hi[j]) break;
+            i[j] = lo[j];
+          }
+          if (j == D) break;
+        }
       }
-      if (k == D) return;
-    }
   }
 
   std::vector<Point> points_;

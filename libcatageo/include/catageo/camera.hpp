@@ -20,6 +20,7 @@
 
 #include <opencv2/core.hpp>
 
+#include <memory>
 #include <string>
 
 namespace catageo {
@@ -82,6 +83,9 @@ class CATAGEO_EXPORT UnifiedCamera {
   /// Validates the parameters; throws InvalidArgument naming the bad one,
   /// and SizeLimitError for an image of more than maxImagePixels() pixels.
   explicit UnifiedCamera(const CameraParameters& params);
+  // Copies only (a move is a copy): a camera is never left empty.
+  UnifiedCamera(const UnifiedCamera&) = default;
+  UnifiedCamera& operator=(const UnifiedCamera&) = default;
 
   /// A camera built from its mirror: `lens_scale` is the lens focal length in
   /// pixels for a pinhole at the outer focus (hyperbolic, elliptic, planar),
@@ -163,8 +167,13 @@ class CATAGEO_EXPORT UnifiedCamera {
  private:
   void distort(const cv::Vec2d& m, cv::Vec2d& md, cv::Matx22d* dmd_dm) const;
   bool undistort(const cv::Vec2d& md, cv::Vec2d& m) const;
+  double computeFootprintCoreRadius() const;
 
   CameraParameters p_;
+  // The masks above, made once on first use and shared by the camera's
+  // copies: they depend on the parameters alone, which never change.
+  struct Masks;
+  std::shared_ptr<Masks> masks_;
 };
 
 /// The floor: the plane n . X = h of the sphere frame (by default z = h, the
