@@ -113,6 +113,7 @@ struct GridMetricData {
   std::vector<uint8_t> obtuse;            // bit k: triangle k obtuse at the pixel
   std::vector<uint8_t> has_far;           // some pixel depends on this one through a split
   std::vector<std::pair<int32_t, int32_t>> far;  // (split vertex, dependent pixel), sorted
+  std::vector<int32_t> far_row;           // per padded row: its first entry in far (+ the end)
   std::optional<MetricField> field;       // for exact point-source lengths
   size_t defined_count = 0, obtuse_count = 0, unsplit_count = 0;
 
@@ -168,6 +169,10 @@ struct GridMetricData {
       }
     std::sort(far.begin(), far.end());
     far.erase(std::unique(far.begin(), far.end()), far.end());
+    // Row starts: an accepted pixel searches its row's entries only.
+    far_row.assign(height + 3, 0);
+    for (const auto& e : far) ++far_row[e.first / stride + 1];
+    for (int r = 0; r < height + 2; ++r) far_row[r + 1] += far_row[r];
   }
 
   // G at p, bilinear between the pixel centres; false next to an undefined one.
@@ -217,6 +222,7 @@ struct GridFastMarchingData {
   cv::Mat region;                 // CV_8U or empty
   VertexHeap<float> heap;
   std::vector<std::pair<int32_t, float>> sources;
+  std::vector<int32_t> zero_sources;  // solve()'s, kept for its capacity
   std::vector<uint8_t> is_vertex_source;  // per padded pixel, for backtracking
   std::vector<int32_t> vertex_sources;
   std::vector<cv::Point2d> source_points;
@@ -354,7 +360,7 @@ cv::Mat GridMetric::samples() const {
 size_t GridMetric::memoryBytes() const noexcept {
   if (!d_) return 0;
   return d_->g.capacity() * sizeof(float) + d_->defined.capacity() + d_->obtuse.capacity() +
-         d_->has_far.capacity() + d_->far.capacity() * sizeof(d_->far[0]);
+         d_->has_far.capacity() + d_->far_row.capacity() * sizeof(int32_t) + d_->far.capacity() * sizeof(d_->far[0]);
 }
 
 // --- GridFastMarching -------------------------------------------------------
@@ -579,6 +585,23 @@ FastMarchingSummary GridFastMarching::solve(const FastMarchingOptions& options) 
   }
   if (summary.sources == 0)
     throw InvalidArgument("fast marching: every source lies where the metric is undefined");
+  // Sources at distance 0 (a mask of them can cover half the image) are
+  // accepted together, outside the heap: every update is > 0, so they come
+  // first in any order, and once all are accepted a source's neighbour
+  // loop skips the other sources, which nothing can improve. Each update
+  // of the others is the same as one by one.
+  std::vector<int32_t>& zero = d.zero_sources;
+  zero.clear();
+  d.heap.forEach([&](int32_t i) {
+    if (D[i] == 0.0f) zero.push_back(i);
+  });
+  if (!zero.empty()) {
+    d.heap.clear();
+    for (const auto& [i, d0] : d.sources)
+      if (S[i] == kTrial && D[i] > 0.0f) d.heap.push(i, D[i]);
+    std::sort(zero.begin(), zero.end());  // memory order
+    for (int32_t i : zero) S[i] = kAccepted;
+  }
 
   // The target: the 4x4 pixels around it, checked every 64 acceptances.
   std::vector<int32_t> target;
@@ -670,14 +693,21 @@ FastMarchingSummary GridFastMarching::solve(const FastMarchingOptions& options) 
     return latticeTriangle(mean, det, ea.dx, ea.dy, eb.dx - ea.dx, eb.dy - ea.dy, D[a], D[b]);
   };
 
-  while (!d.heap.empty()) {
-    const float Dv = d.heap.topKey();
-    if (Dv > max_distance) {
-      summary.reason = StopReason::MaxDistance;
-      break;
+  for (size_t next_zero = 0;;) {
+    float Dv = 0.0f;
+    int v;
+    if (next_zero < zero.size()) {
+      v = zero[next_zero++];
+    } else {
+      if (d.heap.empty()) break;
+      Dv = d.heap.topKey();
+      if (Dv > max_distance) {
+        summary.reason = StopReason::MaxDistance;
+        break;
+      }
+      v = d.heap.pop();
+      S[v] = kAccepted;
     }
-    const int v = d.heap.pop();
-    S[v] = kAccepted;
     ++summary.accepted;
     if (options.stop_when && options.stop_when(Dv)) {
       summary.reason = StopReason::Callback;
@@ -736,7 +766,9 @@ FastMarchingSummary GridFastMarching::solve(const FastMarchingOptions& options) 
     if (HF[v]) {
       // Pixels whose split triangles have v as a vertex beyond their eight
       // neighbours.
-      auto it = std::lower_bound(m.far.begin(), m.far.end(), std::make_pair(static_cast<int32_t>(v), INT32_MIN));
+      const int row = v / stride;
+      auto it = std::lower_bound(m.far.begin() + m.far_row[row], m.far.begin() + m.far_row[row + 1],
+                                 std::make_pair(static_cast<int32_t>(v), INT32_MIN));
       for (; it != m.far.end() && it->first == v; ++it) {
         const int x = it->second;
         if (S[x] >= kAccepted) continue;
@@ -794,7 +826,7 @@ size_t GridFastMarching::memoryBytes() const noexcept {
   const GridFastMarchingData& d = *d_;
   return d.dist.capacity() * sizeof(float) + d.state.capacity() + d.marchable.capacity() +
          (d.inv_w2.capacity() + d.scaled.capacity()) * sizeof(float) + d.is_vertex_source.capacity() + d.heap.capacityBytes() +
-         d.sources.capacity() * sizeof(d.sources[0]) + d.vertex_sources.capacity() * sizeof(int32_t) +
+         d.sources.capacity() * sizeof(d.sources[0]) + (d.vertex_sources.capacity() + d.zero_sources.capacity()) * sizeof(int32_t) +
          d.region.total();
 }
 
