@@ -209,6 +209,7 @@ struct Layout {
   cv::Mat body;              // the body mask (0/255) or empty
   cv::Mat body_band;         // the body and a band around it where its own edges lie
   cv::Mat touch_ring;        // the floor component touches it
+  std::vector<cv::Point> touch_points;  // its pixels
   std::vector<cv::Point> seeds;  // the ring just outside the footprint, near the robot
   std::vector<int> seed_sector;
   cv::Mat above_horizon;     // never floor: where the non-floor front starts
@@ -250,6 +251,7 @@ struct Layout {
         const double a = std::atan2(y - cy, x - cx) + CV_PI;
         seed_sector.push_back(std::min(kSectors - 1, static_cast<int>(a / (2.0 * CV_PI) * kSectors)));
       }
+    cv::findNonZero(touch_ring, touch_points);
     // Above the horizon nothing is floor: the non-floor front starts there.
     above_horizon = cv::Mat::zeros(domain.size(), CV_8U);
     for (int y = 0; y < domain.rows; ++y)
@@ -324,10 +326,12 @@ FreeSpaceExtractor::FreeSpaceExtractor(const UnifiedCamera& camera, const FreeSp
   const bool qi = o.colour_metric == ColourMetric::QuasiInvariant;
   d.appearance = o.appearance_weight >= 0.0 ? o.appearance_weight : (qi ? 0.05 : 0.0);
   d.competing = (o.competing_front >= 0 ? o.competing_front != 0 : qi) && d.work.above > 0;
-  // With quasi-invariants the anisotropy stays within 2.4 < 1 + sqrt(2),
-  // where the lattice's 45-degree triangles are all acute: no split
-  // triangles.
-  d.anisotropy = qi && o.colour.max_anisotropy > 0.0 ? std::min(o.colour.max_anisotropy, 2.4)
+  // With quasi-invariants the metric's eigenvalues keep a ratio of at most
+  // 1 + a^2 (edgeMetric's floor share 1 / a^2), so lengths differ by at
+  // most sqrt(1 + a^2) < 1 + sqrt(2) for a < 2.197: there the lattice's
+  // 45-degree triangles are all acute, with no split triangles, which
+  // the fronts would pay for (a = 2.4 left 7 % of them obtuse).
+  d.anisotropy = qi && o.colour.max_anisotropy > 0.0 ? std::min(o.colour.max_anisotropy, 2.15)
                                                      : o.colour.max_anisotropy;
 }
 
@@ -384,6 +388,10 @@ FreeSpace FreeSpaceExtractor::extract(cv::InputArray imageIn) {
   } else {
     tensor = detail::edgeTensor(smooth, o.colour_metric, o.intensity_weight, o.colour.tensor);
   }
+  // The edges' principal part, shared by every front's metric; G is
+  // each front's metric in turn, in one buffer.
+  const cv::Mat edges = detail::principalEdges(tensor);
+  cv::Mat G;
   std::vector<uint8_t> keep(w.seeds.size(), 1);
   cv::Mat likelihood, edge_weight, floor_cost;
   if (d.appearance > 0.0) d.model.learn(img, w.seeds, w.seed_sector, kSectors, keep);
@@ -411,8 +419,7 @@ FreeSpace FreeSpaceExtractor::extract(cv::InputArray imageIn) {
     cv::Mat cost;  // what looks like floor slows it down
     if (!likelihood.empty() && o.non_floor_appearance > 0.0)
       cv::pow(likelihood * (static_cast<float>(o.non_floor_appearance) * lambda), 2.0, cost);
-    cv::Mat G = detail::edgeMetric(tensor, cv::Mat(), cost, o.colour.epsilon, o.colour.scale,
-                                   d.anisotropy);
+    detail::edgeMetric(edges, cv::Mat(), cost, o.colour.epsilon, o.colour.scale, d.anisotropy, G);
     hybridSphere(G);
     d.marchInto(G, w.non_floor_region);
     d.solver->addSourceMask(seeds);
@@ -429,8 +436,7 @@ FreeSpace FreeSpaceExtractor::extract(cv::InputArray imageIn) {
   // decides); alone, it stops once its threshold is known.
   ValleyFinder finder(o.max_distance);
   auto floorFront = [&](const cv::Mat& floor_cost, const cv::Mat& edge_weight, bool to_the_end) {
-    cv::Mat G = detail::edgeMetric(tensor, edge_weight, floor_cost, o.colour.epsilon, o.colour.scale,
-                                   d.anisotropy);
+    detail::edgeMetric(edges, edge_weight, floor_cost, o.colour.epsilon, o.colour.scale, d.anisotropy, G);
     hybridSphere(G);
     if (!w.body.empty()) {
       const cv::Vec3f eps(static_cast<float>(o.colour.epsilon), 0.0f, static_cast<float>(o.colour.epsilon));
@@ -554,27 +560,26 @@ FreeSpace FreeSpaceExtractor::extract(cv::InputArray imageIn) {
   // Keep what touches the seed ring: the floor the robot stands on.
   cv::Mat labels;
   const int n = cv::connectedComponents(mask, labels, 8, CV_32S);
-  std::vector<uint8_t> touching(n, 0);
-  for (int y = 0; y < labels.rows; ++y)
-    for (int x = 0; x < labels.cols; ++x) {
-      const int l = labels.at<int>(y, x);
-      if (l == 0) continue;
-      if (full.touch_ring.at<uint8_t>(y, x)) touching[l] = 1;
-    }
-  for (int y = 0; y < labels.rows; ++y)
-    for (int x = 0; x < labels.cols; ++x) mask.at<uchar>(y, x) = touching[labels.at<int>(y, x)] ? 255 : 0;
+  std::vector<uint8_t> keep_label(n, 0);
+  for (const cv::Point& p : full.touch_points) keep_label[labels.at<int>(p)] = 255;
+  keep_label[0] = 0;
+  for (int y = 0; y < labels.rows; ++y) {
+    const int* l = labels.ptr<int>(y);
+    uint8_t* m = mask.ptr<uint8_t>(y);
+    for (int x = 0; x < labels.cols; ++x) m[x] = keep_label[l[x]];
+  }
   // Fill small holes (texture, specks); the blind spot is never free.
   {
-    cv::Mat holes = ~mask & full_domain;
-    const int m = cv::connectedComponents(holes, labels, 4, CV_32S);
-    std::vector<int> area(m, 0);
-    for (int y = 0; y < labels.rows; ++y)
-      for (int x = 0; x < labels.cols; ++x) ++area[labels.at<int>(y, x)];
-    for (int y = 0; y < labels.rows; ++y)
-      for (int x = 0; x < labels.cols; ++x) {
-        const int l = labels.at<int>(y, x);
-        if (l > 0 && area[l] < o.min_hole_area) mask.at<uchar>(y, x) = 255;
-      }
+    const cv::Mat holes = ~mask & full_domain;
+    cv::Mat stats, centroids;
+    const int m = cv::connectedComponentsWithStats(holes, labels, stats, centroids, 4, CV_32S);
+    std::vector<uint8_t> fill(m, 0);
+    for (int l = 1; l < m; ++l) fill[l] = stats.at<int>(l, cv::CC_STAT_AREA) < o.min_hole_area ? 255 : 0;
+    for (int y = 0; y < labels.rows; ++y) {
+      const int* l = labels.ptr<int>(y);
+      uint8_t* k = mask.ptr<uint8_t>(y);
+      for (int x = 0; x < labels.cols; ++x) k[x] |= fill[l[x]];
+    }
     mask &= full_domain;
     if (!full.body.empty()) mask &= ~full.body;
   }

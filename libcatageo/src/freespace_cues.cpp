@@ -135,16 +135,12 @@ cv::Mat edgeTensor(const cv::Mat& img, ColourMetric metric, double intensity_wei
   return out;
 }
 
-cv::Mat edgeMetric(const cv::Mat& tensor, const cv::Mat& weight, const cv::Mat& iso, double epsilon, double scale,
-                   double max_anisotropy) {
-  const float floor_share = max_anisotropy > 0.0 ? static_cast<float>(1.0 / (max_anisotropy * max_anisotropy)) : 0.0f;
-  const float eps = static_cast<float>(epsilon), sc = static_cast<float>(scale);
-  cv::Mat out(tensor.size(), CV_32FC3);
+cv::Mat principalEdges(const cv::Mat& tensor) {
+  CV_Assert(tensor.type() == CV_32FC3);
+  cv::Mat out(tensor.size(), CV_32FC4);
   for (int y = 0; y < tensor.rows; ++y) {
     const cv::Vec3f* t = tensor.ptr<cv::Vec3f>(y);
-    const float* w = weight.empty() ? nullptr : weight.ptr<float>(y);
-    const float* s = iso.empty() ? nullptr : iso.ptr<float>(y);
-    cv::Vec3f* g = out.ptr<cv::Vec3f>(y);
+    cv::Vec4f* p = out.ptr<cv::Vec4f>(y);
     for (int x = 0; x < tensor.cols; ++x) {
       const float a = t[x][0], b = t[x][1], c = t[x][2];
       const float k1 = 0.5f * (a + c) + std::sqrt(0.25f * (a - c) * (a - c) + b * b);
@@ -158,13 +154,30 @@ cv::Mat edgeMetric(const cv::Mat& tensor, const cv::Mat& weight, const cv::Mat& 
         vx = 1.0f;
         vy = 0.0f;
       }
-      const float k = sc * k1 * (w ? w[x] : 1.0f);
-      const float add = s ? s[x] : 0.0f;
-      const float diag = std::max(eps, k * floor_share) + add;
-      g[x] = cv::Vec3f(k * vx * vx + diag, k * vx * vy, k * vy * vy + diag);
+      p[x] = cv::Vec4f(k1, vx * vx, vx * vy, vy * vy);
     }
   }
   return out;
+}
+
+void edgeMetric(const cv::Mat& principal, const cv::Mat& weight, const cv::Mat& iso, double epsilon, double scale,
+                double max_anisotropy, cv::Mat& out) {
+  CV_Assert(principal.type() == CV_32FC4);
+  const float floor_share = max_anisotropy > 0.0 ? static_cast<float>(1.0 / (max_anisotropy * max_anisotropy)) : 0.0f;
+  const float eps = static_cast<float>(epsilon), sc = static_cast<float>(scale);
+  out.create(principal.size(), CV_32FC3);
+  for (int y = 0; y < principal.rows; ++y) {
+    const cv::Vec4f* p = principal.ptr<cv::Vec4f>(y);
+    const float* w = weight.empty() ? nullptr : weight.ptr<float>(y);
+    const float* s = iso.empty() ? nullptr : iso.ptr<float>(y);
+    cv::Vec3f* g = out.ptr<cv::Vec3f>(y);
+    for (int x = 0; x < principal.cols; ++x) {
+      const float k = sc * p[x][0] * (w ? w[x] : 1.0f);
+      const float add = s ? s[x] : 0.0f;
+      const float diag = std::max(eps, k * floor_share) + add;
+      g[x] = cv::Vec3f(k * p[x][1] + diag, k * p[x][2], k * p[x][3] + diag);
+    }
+  }
 }
 
 namespace {

@@ -26,11 +26,17 @@ cv::Mat workingImage(const cv::Mat& image);
 cv::Mat edgeTensor(const cv::Mat& image32, ColourMetric metric, double intensity_weight,
                    const StructureTensorOptions& options);
 
-/// The metric k1 v1 v1^T + max(eps, k1 / a^2) I of a CV_32FC3 tensor
+/// The principal part of a CV_32FC3 tensor per pixel: its largest
+/// eigenvalue k1 and unit eigenvector v1 as (k1, v1x^2, v1x v1y, v1y^2),
+/// CV_32FC4. Made once per frame: every front's metric starts from it.
+cv::Mat principalEdges(const cv::Mat& tensor);
+
+/// The metric k1 v1 v1^T + max(eps, k1 / a^2) I of principalEdges(),
 /// scaled per pixel by `weight` (CV_32F, optional), plus `iso` (CV_32F,
-/// optional) times the identity; CV_32FC3 (g11, g12, g22).
-cv::Mat edgeMetric(const cv::Mat& tensor, const cv::Mat& weight, const cv::Mat& iso, double epsilon,
-                   double scale, double max_anisotropy);
+/// optional) times the identity; CV_32FC3 (g11, g12, g22) into `out`
+/// (reallocated only when its size or type differs).
+void edgeMetric(const cv::Mat& principal, const cv::Mat& weight, const cv::Mat& iso, double epsilon,
+                double scale, double max_anisotropy, cv::Mat& out);
 
 /// The floor's appearance, learnt from seed pixels: a histogram of
 /// chromaticity (colour images) and one of log intensity, both smoothed.

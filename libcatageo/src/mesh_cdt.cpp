@@ -280,15 +280,27 @@ TriangleMesh meshFromMask(cv::InputArray maskIn, const CdtOptions& o) {
     // Seeds on a triangular lattice of spacing max_edge, at least half an
     // edge inside the region: refinement then only has the boundary's
     // neighbourhood left to fix, which is most of its cost otherwise.
-    cv::Mat inside;
-    cv::distanceTransform(binary, inside, cv::DIST_L2, cv::DIST_MASK_PRECISE);
-    const double e = o.max_edge, h = e * std::sqrt(3.0) / 2.0;
+    // "Inside" is what a Euclidean distance transform would say, tested at
+    // the seeds alone: no outside pixel nearer than half an edge (the
+    // image's border is not outside).
+    const double e = o.max_edge, h = e * std::sqrt(3.0) / 2.0, r = 0.5 * e;
+    std::vector<cv::Point> disc;
+    for (int dy = -static_cast<int>(std::ceil(r)); dy <= static_cast<int>(std::ceil(r)); ++dy)
+      for (int dx = -static_cast<int>(std::ceil(r)); dx <= static_cast<int>(std::ceil(r)); ++dx)
+        if (dx * dx + dy * dy < r * r) disc.emplace_back(dx, dy);
+    auto inside = [&](int xi, int yi) {
+      for (const cv::Point& d : disc) {
+        const int x = xi + d.x, y = yi + d.y;
+        if (x >= 0 && y >= 0 && x < binary.cols && y < binary.rows && !binary.at<uint8_t>(y, x)) return false;
+      }
+      return true;
+    };
     std::vector<Point> seeds;
     int row = 0;
     for (double y = 0.5 * h; y < mask.rows; y += h, ++row)
       for (double x = (row % 2) * 0.5 * e; x < mask.cols; x += e) {
         const int xi = static_cast<int>(std::lround(x)), yi = static_cast<int>(std::lround(y));
-        if (xi >= mask.cols || yi >= mask.rows || inside.at<float>(yi, xi) < 0.5 * e) continue;
+        if (xi >= mask.cols || yi >= mask.rows || !inside(xi, yi)) continue;
         seeds.emplace_back(x, y);
       }
     cdt.insert(seeds.begin(), seeds.end());
