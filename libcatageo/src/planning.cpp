@@ -352,7 +352,8 @@ void resampleForControllers(PlannedPath& out, const Impl& d, const FloorPlane& f
     out.s_m.push_back(si);
     const double c_m = d.space->clearanceAt(p, PathMetric::Floor);
     out.clearance_along_m.push_back(c_m);
-    out.velocity_mps.push_back(d.options.max_speed * speedOf(d.space->clearanceAt(p, d.metric)));
+    const double c = d.metric == PathMetric::Floor ? c_m : d.space->clearanceAt(p, d.metric);
+    out.velocity_mps.push_back(d.options.max_speed * speedOf(c));
   }
   for (size_t i = 0; i < out.path_m.size(); ++i) {
     const cv::Vec2d a = out.path_m[i > 0 && i + 1 == out.path_m.size() ? i - 1 : i];
@@ -431,7 +432,13 @@ PlannedPath PathPlanner::plan(const cv::Point2d& startIn, const cv::Point2d& goa
     if (!k) lo = kNaN;
   };
   along(d.metric, out.clearance, out.min_clearance, out.mean_clearance);
-  if (d.f1_floor) along(PathMetric::Floor, out.clearance_m, out.min_clearance_m, out.mean_clearance_m);
+  if (d.f1_floor && d.metric == PathMetric::Floor) {  // the same queries
+    out.clearance_m = out.clearance;
+    out.min_clearance_m = out.min_clearance;
+    out.mean_clearance_m = out.mean_clearance;
+  } else if (d.f1_floor) {
+    along(PathMetric::Floor, out.clearance_m, out.min_clearance_m, out.mean_clearance_m);
+  }
   auto speedOf = [&](double c) {
     return std::isfinite(c) ? std::clamp(c / d.saturation, d.options.min_speed, 1.0) : d.options.min_speed;
   };
