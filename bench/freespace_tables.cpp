@@ -6,6 +6,7 @@
 // time of each extraction. Makes the tables of docs/freespace.md.
 //
 //   build/bench/catageo_freespace_tables [--set tuning|evaluation|all] [--method paper|default|both]
+//                                        [--first-pass-scale S]   (the default's; 1 = one resolution)
 #include <catageo/calibration.hpp>
 #include <catageo/freespace.hpp>
 
@@ -16,6 +17,7 @@
 #include <cstdio>
 #include <fstream>
 #include <iostream>
+#include <map>
 #include <string>
 #include <vector>
 
@@ -52,10 +54,12 @@ Score score(const UnifiedCamera& cam, const cv::Mat& image, const cv::Mat& label
 
 int main(int argc, char** argv) {
   std::string set = "all", method = "both";
+  FreeSpaceOptions defaults;
   for (int i = 1; i + 1 < argc; i += 2) {
     const std::string a = argv[i];
     if (a == "--set") set = argv[i + 1];
     else if (a == "--method") method = argv[i + 1];
+    else if (a == "--first-pass-scale") defaults.first_pass_scale = std::atof(argv[i + 1]);
   }
   std::ifstream in(kScenes + "sets.json");
   const nlohmann::json sets = nlohmann::json::parse(in);
@@ -63,7 +67,7 @@ int main(int argc, char** argv) {
   FreeSpaceOptions paper;
   paper.colour_metric = ColourMetric::Paper;
   if (method == "paper" || method == "both") methods.emplace_back("paper", paper);
-  if (method == "default" || method == "both") methods.emplace_back("default", FreeSpaceOptions{});
+  if (method == "default" || method == "both") methods.emplace_back("default", defaults);
   std::cout << "| scene | set |";
   for (const auto& m : methods) std::cout << " " << m.first << " IoU | precision | ms |";
   std::cout << " threshold (default) |\n|---|---|";
@@ -71,6 +75,11 @@ int main(int argc, char** argv) {
   std::cout << "---|\n";
   std::vector<double> mean_iou(methods.size(), 0.0), min_prec(methods.size(), 1.0);
   int count = 0;
+  struct PerSet {
+    std::vector<double> iou, prec;
+    int n = 0;
+  };
+  std::map<std::string, PerSet> per_set;
   for (const auto& scene : sets["scenes"]) {
     if (set != "all" && scene["set"] != set) continue;
     UnifiedCamera cam = readCalibration(kScenes + scene["calibration"].get<std::string>());
@@ -90,16 +99,26 @@ int main(int argc, char** argv) {
       std::cout << buf;
       mean_iou[k] += s.iou;
       min_prec[k] = std::min(min_prec[k], s.precision);
+      PerSet& ps = per_set[scene["set"].get<std::string>()];
+      ps.iou.resize(methods.size(), 0.0);
+      ps.prec.resize(methods.size(), 1.0);
+      ps.iou[k] += s.iou;
+      ps.prec[k] = std::min(ps.prec[k], s.precision);
       std::snprintf(buf, sizeof buf, " %s %.3g (confidence %.2f) |", toString(s.fs.threshold_method), s.fs.threshold,
                     s.fs.confidence);
       last = buf;
     }
     std::cout << last << "\n";
     ++count;
+    ++per_set[scene["set"].get<std::string>()].n;
   }
   for (size_t k = 0; k < methods.size(); ++k)
     std::printf("\n%s: mean IoU %.3f, lowest precision %.3f over %d scenes", methods[k].first.c_str(),
                 mean_iou[k] / std::max(count, 1), min_prec[k], count);
+  for (const auto& [name, ps] : per_set)
+    for (size_t k = 0; k < methods.size(); ++k)
+      std::printf("\n%s, %s set: mean IoU %.3f, lowest precision %.3f over %d scenes", methods[k].first.c_str(),
+                  name.c_str(), ps.iou[k] / std::max(ps.n, 1), ps.prec[k], ps.n);
   std::printf("\n");
   return 0;
 }

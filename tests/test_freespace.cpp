@@ -37,6 +37,24 @@ TEST_P(FreeSpaceOnSample, MatchesTheLabel) {
   EXPECT_NEAR(area, cv::countNonZero(fs.mask), 0.05 * cv::countNonZero(fs.mask));
 }
 
+TEST_P(FreeSpaceOnSample, TheFirstPassAtTheWorkingResolutionMatchesTheLabelToo) {
+  // The default's first pass (the floor model's teacher) runs at half the
+  // working resolution; at the working resolution itself the label holds
+  // as well.
+  const std::string base = kScenes + GetParam();
+  const UnifiedCamera cam = readCalibration(base + ".yaml");
+  const cv::Mat image = cv::imread(base + ".png", cv::IMREAD_COLOR);
+  const cv::Mat label = cv::imread(base + "_label.png", cv::IMREAD_GRAYSCALE) > 127;
+  FreeSpaceOptions one;
+  one.first_pass_scale = 1.0;
+  EXPECT_GE(maskIoU(extractFreeSpace(image, cam, one).mask, label, cam.domainMask()), 0.95) << GetParam();
+  for (double bad : {0.0, -0.5, 1.5, std::nan("")}) {
+    FreeSpaceOptions o;
+    o.first_pass_scale = bad;
+    EXPECT_THROW(FreeSpaceExtractor(cam, o), InvalidArgument) << bad;
+  }
+}
+
 INSTANTIATE_TEST_SUITE_P(Scenes, FreeSpaceOnSample,
                          ::testing::Values("corridor_indoor_hyperbolic", "crossroads_outdoor_parabolic",
                                            "obstacles_indoor_parabolic", "obstacles_outdoor_hyperbolic"));

@@ -269,30 +269,41 @@ struct Layout {
 
 }  // namespace
 
+// One resolution the fronts run at: its camera, what derives from it, and
+// a solver whose buffers live from frame to frame.
+struct Level {
+  cv::Size size;
+  double scale;  // its pixels per full-resolution pixel
+  UnifiedCamera camera;
+  Layout layout;
+  std::unique_ptr<GridFastMarching> solver;
+  std::unique_ptr<GridMetric> sphere;  // the hybrid metric's camera part
+
+  Level(const UnifiedCamera& full, const FreeSpaceOptions& o, cv::Size s)
+      : size(s), scale(static_cast<double>(s.width) / full.imageSize().width), camera(scaledCamera(full, s)),
+        layout(camera, o, scale) {}
+
+  void marchInto(const cv::Mat& metric, const cv::Mat& region) {
+    if (!solver)
+      solver = std::make_unique<GridFastMarching>(GridMetric::fromSamples(metric, layout.domain));
+    else
+      solver->setMetricSamples(metric, layout.domain);
+    solver->setRegion(region);
+  }
+};
+
 struct FreeSpaceExtractor::Impl {
   UnifiedCamera camera;
   FreeSpaceOptions options;
   double appearance = 0.0;  // resolved options
   bool competing = false;
   double anisotropy = 0.0;
-  cv::Size work_size;       // the working resolution
-  UnifiedCamera work_camera;
-  Layout full, work;
-  std::unique_ptr<GridFastMarching> solver;  // its buffers live from frame to frame
-  std::unique_ptr<GridMetric> sphere;        // the hybrid metric's camera part
+  Layout full;
+  Level work;                    // the working resolution
+  std::unique_ptr<Level> probe;  // the first pass's, when coarser
   detail::FloorModel model;
 
-  Impl(const UnifiedCamera& c, const FreeSpaceOptions& o, cv::Size ws)
-      : camera(c), options(o), work_size(ws), work_camera(scaledCamera(c, ws)), full(c, o, 1.0),
-        work(work_camera, o, static_cast<double>(ws.width) / c.imageSize().width) {}
-
-  void marchInto(const cv::Mat& metric, const cv::Mat& region) {
-    if (!solver)
-      solver = std::make_unique<GridFastMarching>(GridMetric::fromSamples(metric, work.domain));
-    else
-      solver->setMetricSamples(metric, work.domain);
-    solver->setRegion(region);
-  }
+  Impl(const UnifiedCamera& c, const FreeSpaceOptions& o, cv::Size ws) : camera(c), options(o), full(c, o, 1.0), work(c, o, ws) {}
 };
 
 namespace {
@@ -321,11 +332,13 @@ FreeSpaceExtractor::FreeSpaceExtractor(const UnifiedCamera& camera, const FreeSp
   if (o.median_size < 0 || (o.median_size > 1 && o.median_size % 2 == 0))
     throw InvalidArgument("free space: median_size must be 0, 1 or odd");
   if (o.margin < 0) throw InvalidArgument("free space: margin must be >= 0 px");
+  if (!(o.first_pass_scale > 0.0 && o.first_pass_scale <= 1.0))
+    throw InvalidArgument("free space: first_pass_scale must be in (0, 1]");
   impl_ = std::make_unique<Impl>(camera, o, workingSize(camera, o));
   Impl& d = *impl_;
   const bool qi = o.colour_metric == ColourMetric::QuasiInvariant;
   d.appearance = o.appearance_weight >= 0.0 ? o.appearance_weight : (qi ? 0.05 : 0.0);
-  d.competing = (o.competing_front >= 0 ? o.competing_front != 0 : qi) && d.work.above > 0;
+  d.competing = (o.competing_front >= 0 ? o.competing_front != 0 : qi) && d.work.layout.above > 0;
   // With quasi-invariants the metric's eigenvalues keep a ratio of at most
   // 1 + a^2 (edgeMetric's floor share 1 / a^2), so lengths differ by at
   // most sqrt(1 + a^2) < 1 + sqrt(2) for a < 2.197: there the lattice's
@@ -333,6 +346,15 @@ FreeSpaceExtractor::FreeSpaceExtractor(const UnifiedCamera& camera, const FreeSp
   // the fronts would pay for (a = 2.4 left 7 % of them obtuse).
   d.anisotropy = qi && o.colour.max_anisotropy > 0.0 ? std::min(o.colour.max_anisotropy, 2.15)
                                                      : o.colour.max_anisotropy;
+  // The first pass only teaches the floor model how the floor looks
+  // farther out: a coarser one does, while its seed ring keeps a pixel.
+  const cv::Size ws = d.work.size;
+  const cv::Size ps(static_cast<int>(std::lround(ws.width * o.first_pass_scale)),
+                    static_cast<int>(std::lround(ws.height * o.first_pass_scale)));
+  if (d.appearance > 0.0 && ps.width < ws.width && ps.width >= 8 && ps.height >= 8) {
+    auto probe = std::make_unique<Level>(camera, o, ps);
+    if (!probe->layout.seeds.empty() && (!d.competing || probe->layout.above > 0)) d.probe = std::move(probe);
+  }
 }
 
 FreeSpaceExtractor::~FreeSpaceExtractor() = default;
@@ -358,46 +380,52 @@ FreeSpace FreeSpaceExtractor::extract(cv::InputArray imageIn) {
                                      " but the calibration is " + std::to_string(camera.imageSize().width) + "x" +
                                      std::to_string(camera.imageSize().height));
   FreeSpace out;
-  const Layout& w = d.work;  // the fronts run at the working resolution
+  const Layout& w = d.work.layout;  // the fronts run at the working resolution
   const cv::Mat& domain = w.domain;
   if (w.seeds.empty())
     throw DataError("calibration", "blind_radius", "the seed ring around the robot's footprint is outside the mirror");
-  const double scale = static_cast<double>(d.work_size.width) / camera.imageSize().width;
 
-  // The cues: the working image, its edges (after a median filter that
-  // removes thin lines), the floor's likelihood.
-  cv::Mat img = detail::workingImage(image);
-  if (d.work_size != img.size()) cv::resize(img, img, d.work_size, 0, 0, cv::INTER_AREA);
-  cv::Mat smooth = img;
-  const int median = o.median_size > 1 ? std::max(1, 2 * static_cast<int>(std::lround(0.5 * (o.median_size * scale - 1))) + 1) : 1;
-  if (median > 1) {
-    if (median <= 5) {
-      cv::medianBlur(img, smooth, median);
-    } else {  // OpenCV's large medians need 8 bits
-      cv::Mat u8;
-      img.convertTo(u8, CV_8U, 255.0);
-      cv::medianBlur(u8, u8, median);
-      u8.convertTo(smooth, CV_32F, 1.0 / 255.0);
+  // What each level's fronts read: its image, its edges (after a median
+  // filter that removes thin lines), the floor's likelihood and the costs
+  // made of it.
+  struct Cues {
+    cv::Mat img, edges, likelihood, floor_cost, edge_weight;
+    float lambda = 0.0f;  // costs per pixel are per full-resolution pixel
+    std::vector<uint8_t> keep;  // the seeds used
+  };
+  auto cuesOf = [&](const Level& lv, cv::Mat img, Cues& c) {
+    c.img = img;
+    c.lambda = static_cast<float>(d.appearance / lv.scale);
+    cv::Mat smooth = img;
+    const int median =
+        o.median_size > 1 ? std::max(1, 2 * static_cast<int>(std::lround(0.5 * (o.median_size * lv.scale - 1))) + 1) : 1;
+    if (median > 1) {
+      if (median <= 5) {
+        cv::medianBlur(img, smooth, median);
+      } else {  // OpenCV's large medians need 8 bits
+        cv::Mat u8;
+        img.convertTo(u8, CV_8U, 255.0);
+        cv::medianBlur(u8, u8, median);
+        u8.convertTo(smooth, CV_32F, 1.0 / 255.0);
+      }
     }
+    cv::Mat tensor;
+    if (o.hybrid_lambda > 0.0)
+      structureTensor(img, o.colour.tensor).convertTo(tensor, CV_32FC3, o.hybrid_lambda);
+    else
+      tensor = detail::edgeTensor(smooth, o.colour_metric, o.intensity_weight, o.colour.tensor);
+    // Shared by every front's metric at this level.
+    c.edges = detail::principalEdges(tensor);
+  };
+  Cues wc;
+  {
+    cv::Mat img = detail::workingImage(image);
+    if (d.work.size != img.size()) cv::resize(img, img, d.work.size, 0, 0, cv::INTER_AREA);
+    cuesOf(d.work, img, wc);
   }
-  cv::Mat tensor;
-  if (o.hybrid_lambda > 0.0) {
-    cv::Mat T;
-    structureTensor(img, o.colour.tensor).convertTo(T, CV_32FC3, o.hybrid_lambda);
-    tensor = T;
-  } else {
-    tensor = detail::edgeTensor(smooth, o.colour_metric, o.intensity_weight, o.colour.tensor);
-  }
-  // The edges' principal part, shared by every front's metric; G is
-  // each front's metric in turn, in one buffer.
-  const cv::Mat edges = detail::principalEdges(tensor);
-  cv::Mat G;
-  std::vector<uint8_t> keep(w.seeds.size(), 1);
-  cv::Mat likelihood, edge_weight, floor_cost;
-  if (d.appearance > 0.0) d.model.learn(img, w.seeds, w.seed_sector, kSectors, keep);
-  // Costs per pixel are per full-resolution pixel.
-  const float lambda = static_cast<float>(d.appearance / scale);
-  for (uint8_t k : keep) (k ? out.seeds_used : out.seeds_dropped) += 1;
+  wc.keep.assign(w.seeds.size(), 1);
+  if (d.appearance > 0.0) d.model.learn(wc.img, w.seeds, w.seed_sector, kSectors, wc.keep);
+  for (uint8_t k : wc.keep) (k ? out.seeds_used : out.seeds_dropped) += 1;
   if (out.seeds_used == 0) throw DataError("image", "", "no seed pixel around the robot looks like floor");
   if (out.seeds_dropped > 0) {
     std::ostringstream os;
@@ -406,45 +434,47 @@ FreeSpace FreeSpaceExtractor::extract(cv::InputArray imageIn) {
           "own body on the ring?) and were not used";
     out.warnings.push_back(os.str());
   }
-  const auto hybridSphere = [&](cv::Mat& G) {
+  cv::Mat G;  // each front's metric in turn, in one buffer
+  const auto hybridSphere = [&](Level& lv) {
     if (o.hybrid_lambda <= 0.0) return;
-    if (!d.sphere) d.sphere = std::make_unique<GridMetric>(MetricField::sphere(d.work_camera), d.work_size, domain);
-    G += d.sphere->samples();
+    if (!lv.sphere) lv.sphere = std::make_unique<GridMetric>(MetricField::sphere(lv.camera), lv.size, lv.layout.domain);
+    G += lv.sphere->samples();
   };
 
   // The non-floor front, from what is never floor, in the edges alone: it
   // flows down walls and through everything not separated from them by an
   // edge, and stops at edges, where it meets the floor front.
-  auto nonFloorFront = [&](const cv::Mat& seeds) {
+  auto nonFloorFront = [&](Level& lv, const Cues& c, const cv::Mat& seeds, cv::Mat& distance) {
     cv::Mat cost;  // what looks like floor slows it down
-    if (!likelihood.empty() && o.non_floor_appearance > 0.0)
-      cv::pow(likelihood * (static_cast<float>(o.non_floor_appearance) * lambda), 2.0, cost);
-    detail::edgeMetric(edges, cv::Mat(), cost, o.colour.epsilon, o.colour.scale, d.anisotropy, G);
-    hybridSphere(G);
-    d.marchInto(G, w.non_floor_region);
-    d.solver->addSourceMask(seeds);
+    if (!c.likelihood.empty() && o.non_floor_appearance > 0.0)
+      cv::pow(c.likelihood * (static_cast<float>(o.non_floor_appearance) * c.lambda), 2.0, cost);
+    detail::edgeMetric(c.edges, cv::Mat(), cost, o.colour.epsilon, o.colour.scale, d.anisotropy, G);
+    hybridSphere(lv);
+    lv.marchInto(G, lv.layout.non_floor_region);
+    lv.solver->addSourceMask(seeds);
     // Beyond the limit its value changes nothing: the floor front stops
     // there too, and wins whatever the non-floor front reaches later.
     FastMarchingOptions no;
     no.max_distance = std::min(o.max_distance, o.competing_limit);
-    d.solver->solve(no);
-    out.non_floor_distance = d.solver->distance().clone();
+    lv.solver->solve(no);
+    distance = lv.solver->distance().clone();
   };
   // The floor front. The body is passable (the floor goes on beneath the
   // robot): no cost inside it, and no edge where its own outline is. With
   // the competing front, it runs to max_distance (the first arrival
   // decides); alone, it stops once its threshold is known.
   ValleyFinder finder(o.max_distance);
-  auto floorFront = [&](const cv::Mat& floor_cost, const cv::Mat& edge_weight, bool to_the_end) {
-    detail::edgeMetric(edges, edge_weight, floor_cost, o.colour.epsilon, o.colour.scale, d.anisotropy, G);
-    hybridSphere(G);
-    if (!w.body.empty()) {
+  auto floorFront = [&](Level& lv, const Cues& c, cv::Mat& distance, double& threshold) {
+    const Layout& l = lv.layout;
+    detail::edgeMetric(c.edges, c.edge_weight, c.floor_cost, o.colour.epsilon, o.colour.scale, d.anisotropy, G);
+    hybridSphere(lv);
+    if (!l.body.empty()) {
       const cv::Vec3f eps(static_cast<float>(o.colour.epsilon), 0.0f, static_cast<float>(o.colour.epsilon));
       for (int y = 0; y < G.rows; ++y) {
         cv::Vec3f* g = G.ptr<cv::Vec3f>(y);
-        const uint8_t* body = w.body.ptr<uint8_t>(y);
-        const uint8_t* band = w.body_band.ptr<uint8_t>(y);
-        const float* cost = floor_cost.empty() ? nullptr : floor_cost.ptr<float>(y);
+        const uint8_t* body = l.body.ptr<uint8_t>(y);
+        const uint8_t* band = l.body_band.ptr<uint8_t>(y);
+        const float* cost = c.floor_cost.empty() ? nullptr : c.floor_cost.ptr<float>(y);
         for (int x = 0; x < G.cols; ++x) {
           if (body[x])
             g[x] = eps;
@@ -453,63 +483,84 @@ FreeSpace FreeSpaceExtractor::extract(cv::InputArray imageIn) {
         }
       }
     }
-    d.marchInto(G, cv::Mat());
-    for (size_t i = 0; i < w.seeds.size(); ++i)
-      if (keep[i]) d.solver->addSourcePixel(w.seeds[i], 0.0);
+    lv.marchInto(G, cv::Mat());
+    for (size_t i = 0; i < l.seeds.size(); ++i)
+      if (c.keep[i]) lv.solver->addSourcePixel(l.seeds[i], 0.0);
     FastMarchingOptions fo;
     fo.max_distance = o.max_distance;
     finder = ValleyFinder(o.max_distance);
     if (o.threshold > 0.0)
       fo.max_distance = std::min(o.max_distance, o.threshold);
-    else if (to_the_end)
+    else if (d.competing)
       fo.max_distance = std::min(o.max_distance, o.competing_limit);
     else
       fo.stop_when = [&](double dist) { return finder.add(dist); };
-    d.solver->solve(fo);
-    out.distance = d.solver->distance().clone();
+    lv.solver->solve(fo);
+    distance = lv.solver->distance().clone();
     if (o.threshold > 0.0) {
-      out.threshold = o.threshold;
-    } else if (to_the_end) {
-      out.threshold = std::min(o.max_distance, o.competing_limit);
+      threshold = o.threshold;
+    } else if (d.competing) {
+      threshold = std::min(o.max_distance, o.competing_limit);
     } else {
       finder.finish();
-      out.threshold = finder.choice().threshold;
+      threshold = finder.choice().threshold;
     }
   };
-  auto appearanceCosts = [&](cv::Mat& floor_cost, cv::Mat& edge_weight) {
-    likelihood = d.model.likelihood(img, domain, o.appearance_scale);
+  auto appearanceCosts = [&](const Level& lv, Cues& c) {
+    c.likelihood = d.model.likelihood(c.img, lv.layout.domain, o.appearance_scale * lv.scale / d.work.scale);
     // Edges between two floor-like sides cost texture_damping of an edge.
     cv::Mat lmin;
-    cv::erode(likelihood, lmin, disc(2));
-    edge_weight = 1.0f - (1.0f - static_cast<float>(o.texture_damping)) * cv::min(lmin, 1.0f);
-    floor_cost = 1.0f - likelihood;
-    cv::pow(floor_cost * lambda, 2.0, floor_cost);
+    cv::erode(c.likelihood, lmin, disc(2));
+    c.edge_weight = 1.0f - (1.0f - static_cast<float>(o.texture_damping)) * cv::min(lmin, 1.0f);
+    c.floor_cost = 1.0f - c.likelihood;
+    cv::pow(c.floor_cost * c.lambda, 2.0, c.floor_cost);
   };
-  if (d.appearance > 0.0) appearanceCosts(floor_cost, edge_weight);
-  if (d.competing) nonFloorFront(w.above_horizon);
-  floorFront(floor_cost, edge_weight, d.competing);
-  if (d.appearance > 0.0) {
-    // GrabCut-like: the floor as the first pass found it, well inside its
-    // threshold and won against the non-floor front, teaches the model how
-    // the floor looks farther out; then both fronts run again, the
-    // non-floor one also from what clearly does not look like floor
-    // (objects standing on the floor, which no wall connects to).
-    cv::Mat first = (out.distance <= 0.5 * out.threshold) & domain;
+  if (d.appearance <= 0.0) {  // one pass, on the image's edges alone
+    if (d.competing) nonFloorFront(d.work, wc, w.above_horizon, out.non_floor_distance);
+    floorFront(d.work, wc, out.distance, out.threshold);
+  } else {
+    // A first pass, coarser when d.probe is set: the floor it finds, well
+    // inside its threshold and won against the non-floor front, teaches
+    // the model how the floor looks farther out (GrabCut-like); then both
+    // fronts run again at the working resolution, the non-floor one also
+    // from what clearly does not look like floor (objects standing on the
+    // floor, which no wall connects to).
+    Level& lv = d.probe ? *d.probe : d.work;
+    Cues pc;
+    if (d.probe) {
+      cv::Mat img;
+      cv::resize(wc.img, img, lv.size, 0, 0, cv::INTER_AREA);
+      cuesOf(lv, img, pc);
+      // A probe seed is used where its sector's working seeds are.
+      std::vector<uint8_t> sector_used(kSectors, 0);
+      for (size_t i = 0; i < w.seeds.size(); ++i) sector_used[w.seed_sector[i]] |= wc.keep[i];
+      for (int sector : lv.layout.seed_sector) pc.keep.push_back(sector_used[sector]);
+    }
+    Cues& c = d.probe ? pc : wc;
+    appearanceCosts(lv, c);
+    cv::Mat distance, non_floor;
+    double threshold = 0.0;
+    if (d.competing) nonFloorFront(lv, c, lv.layout.above_horizon, non_floor);
+    floorFront(lv, c, distance, threshold);
+    cv::Mat first = (distance <= 0.5 * threshold) & lv.layout.domain;
     if (d.competing) {  // won clearly: by more than a quarter of the limit
-      cv::Mat n = out.non_floor_distance.clone();
-      n.setTo(1e6f, n != n);
-      first &= (n - out.distance) > static_cast<float>(0.25 * o.competing_limit);
+      non_floor.setTo(1e6f, non_floor != non_floor);
+      first &= (non_floor - distance) > static_cast<float>(0.25 * o.competing_limit);
     }
     cv::erode(first, first, disc(2));
-    d.model.refit(img, first);
-    appearanceCosts(floor_cost, edge_weight);
-    out.floor_likelihood = likelihood;
-    if (d.competing) {
-      cv::Mat unlike = (likelihood < static_cast<float>(o.non_floor_likelihood)) & w.non_floor_region;
-      cv::erode(unlike, unlike, disc(2));
-      nonFloorFront(w.above_horizon | unlike);
+    if (d.probe) {
+      cv::resize(first, first, d.work.size, 0, 0, cv::INTER_NEAREST);
+      first &= domain;
     }
-    floorFront(floor_cost, edge_weight, d.competing);
+    d.model.refit(wc.img, first);
+    appearanceCosts(d.work, wc);
+    out.floor_likelihood = wc.likelihood;
+    if (d.competing) {
+      cv::Mat unlike = (wc.likelihood < static_cast<float>(o.non_floor_likelihood)) & w.non_floor_region;
+      cv::erode(unlike, unlike, disc(2));
+      nonFloorFront(d.work, wc, w.above_horizon | unlike, out.non_floor_distance);
+    }
+    floorFront(d.work, wc, out.distance, out.threshold);
   }
   if (o.threshold > 0.0) {
     out.threshold_method = ThresholdMethod::Given;

@@ -444,6 +444,7 @@ class FreeSpaceOptions:
     competing_front: int
     margin: int
     working_scale: float
+    first_pass_scale: float
     hybrid_lambda: float
     seed_margin: float
     threshold: float

@@ -130,7 +130,9 @@ def test_the_options_defaults_are_the_documented_ones():
     assert (o.non_floor_likelihood, o.non_floor_appearance, o.competing_limit) == (0.05, 0.0, 0.3)
     assert (o.median_size, o.competing_front, o.margin, o.working_scale) == (5, -1, 1, 0.0)
     assert (o.seed_margin, o.threshold, o.max_distance, o.morphology_radius) == (4.0, 0.0, 3.0, 2)
-    assert (o.min_hole_area, o.polygon_tolerance, o.hybrid_lambda) == (30.0, 0.5, 0.0)
+    assert (o.min_hole_area, o.polygon_tolerance, o.hybrid_lambda, o.first_pass_scale) == (30.0, 0.5, 0.0, 0.5)
+    o = catageo.FreeSpaceOptions(first_pass_scale=1.0)
+    assert o.first_pass_scale == 1.0 and "first_pass_scale=1" in repr(o)
     o = catageo.FreeSpaceOptions(working_scale=0.5, non_floor_likelihood=0.1, non_floor_appearance=0.5,
                                  competing_limit=0.2, margin=2)
     assert (o.working_scale, o.non_floor_likelihood, o.non_floor_appearance, o.competing_limit, o.margin) == (
@@ -147,6 +149,15 @@ def test_the_working_scale_keeps_the_free_space_of_the_label(parabolic, hall_ima
     for bad in (1.5, -0.1, float("nan")):
         with pytest.raises(catageo.InvalidArgument, match="working_scale"):
             catageo.free_space(hall_image, parabolic, working_scale=bad)
+
+
+def test_a_first_pass_at_the_working_resolution_keeps_the_label(parabolic, hall_image, hall_label):
+    domain = parabolic.domain_mask()
+    one = catageo.free_space(hall_image, parabolic, first_pass_scale=1.0)
+    assert iou(one.mask, hall_label, domain) >= 0.95
+    for bad in (0.0, 1.5, float("nan")):
+        with pytest.raises(catageo.InvalidArgument, match="first_pass_scale"):
+            catageo.free_space(hall_image, parabolic, first_pass_scale=bad)
 
 
 def test_the_margin_keeps_free_space_inside_the_boundary(parabolic, hall_image, hall_label):

@@ -105,6 +105,11 @@ struct FreeSpaceOptions {
   /// back to full resolution for the outline; 0 = automatic: the mirror's
   /// radius at about 160 px (0.56 for the 800x600 samples), never enlarged.
   double working_scale = 0.0;
+  /// With the floor model, the first pass (whose floor teaches the model
+  /// how the floor looks farther out) runs at this share of the working
+  /// resolution, in (0, 1]; 1 = the working resolution. It is a quarter of
+  /// the pixels at 0.5, and the model learns about as well from it.
+  double first_pass_scale = 0.5;
 };
 
 /// How the threshold was chosen.
