@@ -28,13 +28,16 @@ class NearestPoints {
         lo_[k] = std::min(lo_[k], p[k]);
         hi_[k] = std::max(hi_[k], p[k]);
       }
-    // About one point per cell of the point set's two widest extents (the
-    // points lie on curves or a surface, not in a volume).
+    // Cells 4x the side that would hold one point each if the points
+    // filled the box's two widest extents: they lie on curves, so most
+    // cells are empty and a query far from them crosses many shells; at 4x
+    // a query costs about half (3-D: a sixth) of that at 1x, measured on
+    // free-space boundaries.
     std::array<double, D> ext;
     for (int k = 0; k < D; ++k) ext[k] = hi_[k] - lo_[k];
     std::sort(ext.begin(), ext.end());
     const double area = std::max(ext[D - 1] * (D > 1 ? std::max(ext[D - 2], ext[D - 1] * 1e-3) : 1.0), 1e-12);
-    cell_ = std::max(std::sqrt(area / static_cast<double>(points_.size())), 1e-9);
+    cell_ = std::max(4.0 * std::sqrt(area / static_cast<double>(points_.size())), 1e-9);
     size_t cells = 1;
     for (int k = 0; k < D; ++k) {
       dims_[k] = std::max(1, static_cast<int>(std::ceil((hi_[k] - lo_[k]) / cell_)) + 1);
