@@ -149,9 +149,16 @@ struct GridMetricData {
         if (!defined[i]) continue;
         ++defined_count;
         const float* gi = &g[3 * i];
+        // Triangles k and k + 4 are the same angle turned by 180 degrees.
+        uint8_t half = 0;
+        for (int k = 0; k < 4; ++k) half |= obtuseAt(gi, k) ? uint8_t(1u << k) : uint8_t(0);
+        if (!half) {  // all acute, the common case
+          obtuse[i] = 0;
+          continue;
+        }
         uint8_t bits = 0;
         for (int k = 0; k < 8; ++k) {
-          if (!obtuseAt(gi, k)) continue;
+          if (!(half & (1u << (k & 3)))) continue;
           bits |= uint8_t(1u << k);
           ++obtuse_count;
           const SplitSequence s = splitTriangle(gi, k);

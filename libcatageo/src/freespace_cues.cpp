@@ -72,43 +72,40 @@ cv::Mat edgeTensor(const cv::Mat& img, ColourMetric metric, double intensity_wei
                    const StructureTensorOptions& o) {
   cv::Mat g, dg;
   gaussianKernels(o.gradient_sigma, g, dg);
-  std::vector<cv::Mat> ch;
-  cv::split(img, ch);
-  const int n = static_cast<int>(ch.size());
-  std::vector<cv::Mat> fx(n), fy(n), f(n);
-  for (int c = 0; c < n; ++c) {
-    cv::sepFilter2D(ch[c], fx[c], CV_32F, dg, g, cv::Point(-1, -1), 0.0, cv::BORDER_REFLECT);
-    cv::sepFilter2D(ch[c], fy[c], CV_32F, g, dg, cv::Point(-1, -1), 0.0, cv::BORDER_REFLECT);
-  }
+  // Filtered as one multi-channel image: the same per-channel sums as
+  // channel by channel, in a third of the passes.
+  const int n = img.channels();
+  cv::Mat Fx, Fy, F;
+  cv::sepFilter2D(img, Fx, CV_32F, dg, g, cv::Point(-1, -1), 0.0, cv::BORDER_REFLECT);
+  cv::sepFilter2D(img, Fy, CV_32F, g, dg, cv::Point(-1, -1), 0.0, cv::BORDER_REFLECT);
   const bool qi = metric == ColourMetric::QuasiInvariant && n == 3;
-  if (qi)
-    for (int c = 0; c < n; ++c) cv::sepFilter2D(ch[c], f[c], CV_32F, g, g, cv::Point(-1, -1), 0.0, cv::BORDER_REFLECT);
-  cv::Mat t11(img.size(), CV_32F), t12(img.size(), CV_32F), t22(img.size(), CV_32F);
+  if (qi) cv::sepFilter2D(img, F, CV_32F, g, g, cv::Point(-1, -1), 0.0, cv::BORDER_REFLECT);
+  cv::Mat t(img.size(), CV_32FC3);
   const float a2 = static_cast<float>(intensity_weight * intensity_weight);
   const float inv_sqrt3 = 1.0f / std::sqrt(3.0f);
   for (int y = 0; y < img.rows; ++y) {
-    float* o11 = t11.ptr<float>(y);
-    float* o12 = t12.ptr<float>(y);
-    float* o22 = t22.ptr<float>(y);
+    cv::Vec3f* out = t.ptr<cv::Vec3f>(y);
+    const float* fx = Fx.ptr<float>(y);
+    const float* fy = Fy.ptr<float>(y);
     if (!qi) {
-      for (int x = 0; x < img.cols; ++x) o11[x] = o12[x] = o22[x] = 0.0f;
-      for (int c = 0; c < n; ++c) {
-        const float* px = fx[c].ptr<float>(y);
-        const float* py = fy[c].ptr<float>(y);
-        for (int x = 0; x < img.cols; ++x) {
-          o11[x] += px[x] * px[x];
-          o12[x] += px[x] * py[x];
-          o22[x] += py[x] * py[x];
+      for (int x = 0; x < img.cols; ++x) {
+        float s11 = 0.0f, s12 = 0.0f, s22 = 0.0f;
+        for (int c = 0; c < n; ++c) {
+          const float px = fx[n * x + c], py = fy[n * x + c];
+          s11 += px * px;
+          s12 += px * py;
+          s22 += py * py;
         }
+        out[x] = cv::Vec3f(s11, s12, s22);
       }
       continue;
     }
-    const float *bx = fx[0].ptr<float>(y), *gx = fx[1].ptr<float>(y), *rx = fx[2].ptr<float>(y);
-    const float *by = fy[0].ptr<float>(y), *gy = fy[1].ptr<float>(y), *ry = fy[2].ptr<float>(y);
-    const float *b = f[0].ptr<float>(y), *gg = f[1].ptr<float>(y), *r = f[2].ptr<float>(y);
+    const float* f = F.ptr<float>(y);
     for (int x = 0; x < img.cols; ++x) {
+      const float bx = fx[3 * x], gx = fx[3 * x + 1], rx = fx[3 * x + 2];
+      const float by = fy[3 * x], gy = fy[3 * x + 1], ry = fy[3 * x + 2];
       // The shadow-shading direction: the colour itself (grey where dark).
-      float ex = b[x], ey = gg[x], ez = r[x];
+      float ex = f[3 * x], ey = f[3 * x + 1], ez = f[3 * x + 2];
       const float len = std::sqrt(ex * ex + ey * ey + ez * ez);
       if (len > 1e-3f) {
         ex /= len;
@@ -119,20 +116,16 @@ cv::Mat edgeTensor(const cv::Mat& img, ColourMetric metric, double intensity_wei
       }
       // Derivatives along it (shadows, shading, intensity edges) and across
       // it (the quasi-invariant: changes of chromaticity).
-      const float sx = bx[x] * ex + gx[x] * ey + rx[x] * ez, sy = by[x] * ex + gy[x] * ey + ry[x] * ez;
-      const float qx0 = bx[x] - sx * ex, qx1 = gx[x] - sx * ey, qx2 = rx[x] - sx * ez;
-      const float qy0 = by[x] - sy * ex, qy1 = gy[x] - sy * ey, qy2 = ry[x] - sy * ez;
-      o11[x] = qx0 * qx0 + qx1 * qx1 + qx2 * qx2 + a2 * sx * sx;
-      o12[x] = qx0 * qy0 + qx1 * qy1 + qx2 * qy2 + a2 * sx * sy;
-      o22[x] = qy0 * qy0 + qy1 * qy1 + qy2 * qy2 + a2 * sy * sy;
+      const float sx = bx * ex + gx * ey + rx * ez, sy = by * ex + gy * ey + ry * ez;
+      const float qx0 = bx - sx * ex, qx1 = gx - sx * ey, qx2 = rx - sx * ez;
+      const float qy0 = by - sy * ex, qy1 = gy - sy * ey, qy2 = ry - sy * ez;
+      out[x] = cv::Vec3f(qx0 * qx0 + qx1 * qx1 + qx2 * qx2 + a2 * sx * sx,
+                         qx0 * qy0 + qx1 * qy1 + qx2 * qy2 + a2 * sx * sy,
+                         qy0 * qy0 + qy1 * qy1 + qy2 * qy2 + a2 * sy * sy);
     }
   }
-  blur(t11, o.integration_sigma);
-  blur(t12, o.integration_sigma);
-  blur(t22, o.integration_sigma);
-  cv::Mat out;
-  cv::merge(std::vector<cv::Mat>{t11, t12, t22}, out);
-  return out;
+  blur(t, o.integration_sigma);
+  return t;
 }
 
 cv::Mat principalEdges(const cv::Mat& tensor) {
