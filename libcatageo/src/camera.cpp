@@ -364,29 +364,35 @@ cv::Mat UnifiedCamera::footprintMask() const {
   return masks_->footprint.clone();
 }
 
-double UnifiedCamera::footprintCoreRadius() const {
-  std::call_once(masks_->core_once, [&] { masks_->core = computeFootprintCoreRadius(); });
-  return masks_->core;
-}
+namespace {
 
-double UnifiedCamera::computeFootprintCoreRadius() const {
-  if (p_.body_mask.empty()) return p_.blind_radius;
-  const cv::Mat footprint = footprintMask();
-  const int rmax = static_cast<int>(std::ceil(effectiveRimRadius()));
+// The radius out to which the footprint covers a quarter of each circle.
+double coreRadiusOf(const UnifiedCamera& camera) {
+  const CameraParameters& p = camera.parameters();
+  if (p.body_mask.empty()) return p.blind_radius;
+  const cv::Mat footprint = camera.footprintMask();
+  const int rmax = static_cast<int>(std::ceil(camera.effectiveRimRadius()));
   std::vector<int> all(rmax + 2, 0), on(rmax + 2, 0);
   for (int y = 0; y < footprint.rows; ++y)
     for (int x = 0; x < footprint.cols; ++x) {
-      const int r = static_cast<int>(radius(cv::Point2d(x, y)));
+      const int r = static_cast<int>(camera.radius(cv::Point2d(x, y)));
       if (r > rmax) continue;
       ++all[r];
       on[r] += footprint.at<uchar>(y, x) != 0;
     }
-  double core = p_.blind_radius;
-  for (int r = static_cast<int>(p_.blind_radius) + 1; r <= rmax; ++r) {
+  double core = p.blind_radius;
+  for (int r = static_cast<int>(p.blind_radius) + 1; r <= rmax; ++r) {
     if (all[r] > 0 && on[r] < 0.25 * all[r]) break;
     core = r;
   }
   return core;
+}
+
+}  // namespace
+
+double UnifiedCamera::footprintCoreRadius() const {
+  std::call_once(masks_->core_once, [&] { masks_->core = coreRadiusOf(*this); });
+  return masks_->core;
 }
 
 cv::Mat UnifiedCamera::robotFootprint() const {

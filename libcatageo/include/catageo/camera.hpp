@@ -167,7 +167,6 @@ class CATAGEO_EXPORT UnifiedCamera {
  private:
   void distort(const cv::Vec2d& m, cv::Vec2d& md, cv::Matx22d* dmd_dm) const;
   bool undistort(const cv::Vec2d& md, cv::Vec2d& m) const;
-  double computeFootprintCoreRadius() const;
 
   CameraParameters p_;
   // The masks above, made once on first use and shared by the camera's
