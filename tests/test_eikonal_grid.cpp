@@ -290,3 +290,45 @@ TEST(GridBacktrack, FromTheBoundaryDistanceReachesTheNearestBoundary) {
   EXPECT_NEAR(path.back().y, 40.0, 1.0);
   EXPECT_NEAR(path.back().x, 60.3, 2.0);
 }
+
+TEST(GridEikonal, SourcesAtZeroGiveTheDistancesOfSourcesOneByOne) {
+  // Sources at distance 0 are accepted together, outside the heap. The same
+  // pixels at a distance too small to change any float (1e-30) go through
+  // the heap one by one: the distances must agree, on an anisotropic metric
+  // with split stencils and a source region of half the image.
+  // Anisotropy 5 (in length) along directions that turn across the image.
+  const cv::Size size(800, 600);
+  cv::Mat t(size, CV_32FC3);
+  for (int y = 0; y < size.height; ++y)
+    for (int x = 0; x < size.width; ++x) {
+      const double a = 0.01 * x + 0.013 * y, c = std::cos(a), s = std::sin(a);
+      t.at<cv::Vec3f>(y, x) = cv::Vec3f(static_cast<float>(c * c + 25 * s * s), static_cast<float>((1 - 25) * c * s),
+                                        static_cast<float>(s * s + 25 * c * c));
+    }
+  const GridMetric Gs = GridMetric::fromSamples(t);
+  ASSERT_GT(Gs.obtuseTriangles(), 100000u);
+  cv::Mat seeds = cv::Mat::zeros(size, CV_8U);
+  cv::rectangle(seeds, cv::Rect(0, 0, 800, 300), cv::Scalar(255), cv::FILLED);
+  cv::circle(seeds, {600, 450}, 20, cv::Scalar(255), cv::FILLED);
+  GridFastMarching together(Gs), one_by_one(Gs);
+  together.addSourceMask(seeds);
+  for (int y = 0; y < seeds.rows; ++y)
+    for (int x = 0; x < seeds.cols; ++x)
+      if (seeds.at<uint8_t>(y, x)) one_by_one.addSourcePixel({x, y}, 1e-30);
+  const FastMarchingSummary a = together.solve(), b = one_by_one.solve();
+  EXPECT_EQ(a.accepted, b.accepted);
+  EXPECT_GT(a.accepted, 200000u);
+  const cv::Mat da = together.distance(), db = one_by_one.distance();
+  double worst = 0.0;
+  int reached = 0;
+  for (int y = 0; y < da.rows; ++y)
+    for (int x = 0; x < da.cols; ++x) {
+      const float p = da.at<float>(y, x), q = db.at<float>(y, x);
+      ASSERT_EQ(std::isnan(p), std::isnan(q)) << x << "," << y;
+      if (std::isnan(p)) continue;
+      ++reached;
+      worst = std::max(worst, static_cast<double>(std::abs(p - q)));
+    }
+  EXPECT_GT(reached, 200000);
+  EXPECT_LE(worst, 1e-6);
+}

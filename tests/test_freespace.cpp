@@ -3,7 +3,10 @@
 // Free space against the ray-traced labels of the bundled scenes.
 #include <catageo/calibration.hpp>
 #include <catageo/error.hpp>
+#include <catageo/eikonal.hpp>
 #include <catageo/freespace.hpp>
+
+#include "freespace_cues.hpp"
 
 #include <gtest/gtest.h>
 #include <opencv2/imgcodecs.hpp>
@@ -254,4 +257,32 @@ TEST(FreeSpace, TheCalibrationsBodyMaskKeepsTheRobotOutOfTheFreeSpace) {
   const FreeSpace a = extractFreeSpace(image, with_body), b = extractFreeSpace(image, without_body);
   EXPECT_EQ(cv::countNonZero(a.mask & body), 0);
   EXPECT_GT(cv::countNonZero(b.mask & seen_body), 0.25 * cv::countNonZero(seen_body));
+}
+
+TEST(FreeSpace, TheEdgeMetricsBoundKeepsEveryLatticeTriangleAcute) {
+  // Gc = k1 v1 v1^T + max(eps, k1 / a^2) I: lengths differ by at most
+  // sqrt(1 + a^2) across directions, below 1 + sqrt(2) (where a 45-degree
+  // angle of the lattice turns right) exactly when a < 2.197. Random
+  // tensors of every orientation and strength: none obtuse at the
+  // extractor's bound a = 2.15, many at 2.4 (the bound before).
+  cv::Mat t(300, 300, CV_32FC3);
+  cv::RNG rng(5);
+  for (int y = 0; y < t.rows; ++y)
+    for (int x = 0; x < t.cols; ++x) {
+      const double a = rng.uniform(0.0, CV_PI), k = std::pow(10.0, rng.uniform(-3.0, 2.0)), c = std::cos(a),
+                   s = std::sin(a);
+      t.at<cv::Vec3f>(y, x) = cv::Vec3f(static_cast<float>(k * c * c), static_cast<float>(k * c * s),
+                                        static_cast<float>(k * s * s));
+    }
+  const cv::Mat principal = detail::principalEdges(t);
+  cv::Mat G;
+  detail::edgeMetric(principal, cv::Mat(), cv::Mat(), 1e-8, 1.0, 2.15, G);
+  EXPECT_EQ(GridMetric::fromSamples(G).obtuseTriangles(), 0u);
+  detail::edgeMetric(principal, cv::Mat(), cv::Mat(), 1e-8, 1.0, 2.4, G);
+  EXPECT_GT(GridMetric::fromSamples(G).obtuseTriangles(), 1000u);
+  // The principal part: k1 and the unit eigenvector of the tensor.
+  const cv::Vec4f p = principal.at<cv::Vec4f>(7, 11);
+  const cv::Vec3f q = t.at<cv::Vec3f>(7, 11);
+  EXPECT_NEAR(p[0], q[0] + q[2], 1e-5 * (q[0] + q[2]));  // rank one: k1 is the trace
+  EXPECT_NEAR(p[1] + p[3], 1.0, 1e-5);
 }
