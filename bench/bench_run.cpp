@@ -7,13 +7,17 @@
 // isotropic scikit-fmm solve of an 800x600 grid timed in the same run (the
 // issue's yardstick: the whole frame within a third of it).
 //
-//   build/bench/catageo_bench_run [--repetitions N]
+//   build/bench/catageo_bench_run [--repetitions N] [--opencv-threads N]
+//
+// One core: OpenCV's own filters run on one thread unless --opencv-threads
+// says otherwise (the targets are for one core).
 #include "scikit_fmm.hpp"
 
 #include <catageo/calibration.hpp>
 #include <catageo/navigator.hpp>
 
 #include <nlohmann/json.hpp>
+#include <opencv2/core/utility.hpp>
 #include <opencv2/imgcodecs.hpp>
 
 #include <algorithm>
@@ -48,9 +52,12 @@ cv::Point2d scenePixel(const UnifiedCamera& cam, const nlohmann::json& j, const 
 }  // namespace
 
 int main(int argc, char** argv) {
-  int repetitions = 15;
-  for (int i = 1; i + 1 < argc; ++i)
+  int repetitions = 15, opencv_threads = 1;
+  for (int i = 1; i + 1 < argc; ++i) {
     if (!std::strcmp(argv[i], "--repetitions")) repetitions = std::max(1, std::atoi(argv[i + 1]));
+    if (!std::strcmp(argv[i], "--opencv-threads")) opencv_threads = std::max(1, std::atoi(argv[i + 1]));
+  }
+  cv::setNumThreads(opencv_threads);
   const std::vector<Scene> scenes = {{"corridor_indoor_hyperbolic", ""},
                                      {"crossroads_outdoor_parabolic", ""},
                                      {"obstacles_indoor_parabolic", ""},
@@ -91,7 +98,8 @@ int main(int argc, char** argv) {
                 1e3 * median(riem), 1e3 * median(eucl), 1e3 * t, vertices);
   }
   const double ms800 = 1e3 * median(frame_800);
-  std::printf("\nwhole method per 800x600 frame (median of the scenes' medians, %d repetitions): %.1f ms "
+  std::printf("\nOpenCV threads: %d\n", cv::getNumThreads());
+  std::printf("whole method per 800x600 frame (median of the scenes' medians, %d repetitions): %.1f ms "
               "(target 33 ms); 1280x1024: %.1f ms (target 90 ms)\n",
               repetitions, ms800, 1e3 * frame_1280);
   const double skfmm = bench::scikitFmmMilliseconds();

@@ -299,6 +299,7 @@ struct FreeSpaceExtractor::Impl {
   bool competing = false;
   double anisotropy = 0.0;
   Layout full;
+  cv::Rect post;                 // where the full-resolution mask is made (see extract)
   Level work;                    // the working resolution
   std::unique_ptr<Level> probe;  // the first pass's, when coarser
   detail::FloorModel model;
@@ -346,6 +347,14 @@ FreeSpaceExtractor::FreeSpaceExtractor(const UnifiedCamera& camera, const FreeSp
   // the fronts would pay for (a = 2.4 left 7 % of them obtuse).
   d.anisotropy = qi && o.colour.max_anisotropy > 0.0 ? std::min(o.colour.max_anisotropy, 2.15)
                                                      : o.colour.max_anisotropy;
+  // The mask is made on the mirror's bounding box and a band around it of
+  // pixels that are never free: wide enough (over three filter radii) that
+  // no opening, closing, erosion or dilation reaches past it, so the result
+  // is that of the whole image, on fewer pixels.
+  const int band = 3 * std::max({o.morphology_radius, o.margin, 3}) + 2;
+  d.post = cv::boundingRect(d.full.domain);
+  d.post = cv::Rect(d.post.x - band, d.post.y - band, d.post.width + 2 * band, d.post.height + 2 * band) &
+           cv::Rect(cv::Point(0, 0), camera.imageSize());
   // The first pass only teaches the floor model how the floor looks
   // farther out: a coarser one does, while its seed ring keeps a pixel.
   const cv::Size ws = d.work.size;
@@ -596,23 +605,25 @@ FreeSpace FreeSpaceExtractor::extract(cv::InputArray imageIn) {
   upsample(out.non_floor_distance, beyond);
   upsample(out.floor_likelihood, 0.0f);
   const Layout& full = d.full;
-  const cv::Mat& full_domain = full.domain;
-  cv::Mat mask = (out.distance <= out.threshold) & full_domain;
-  if (d.competing) mask &= ~(out.non_floor_distance < out.distance);  // the non-floor front came first
-  if (!full.body.empty()) mask &= ~full.body;
+  const cv::Rect& roi = d.post;
+  const cv::Mat full_domain = full.domain(roi), full_body = full.body.empty() ? cv::Mat() : full.body(roi);
+  const cv::Mat distance = out.distance(roi), non_floor = d.competing ? out.non_floor_distance(roi) : cv::Mat();
+  cv::Mat mask = (distance <= out.threshold) & full_domain;
+  if (d.competing) mask &= ~(non_floor < distance);  // the non-floor front came first
+  if (!full_body.empty()) mask &= ~full_body;
 
   if (o.morphology_radius > 0) {
     const cv::Mat k = disc(o.morphology_radius);
     cv::morphologyEx(mask, mask, cv::MORPH_OPEN, k);
     cv::morphologyEx(mask, mask, cv::MORPH_CLOSE, k);
     mask &= full_domain;
-    if (!full.body.empty()) mask &= ~full.body;
+    if (!full_body.empty()) mask &= ~full_body;
   }
   // Keep what touches the seed ring: the floor the robot stands on.
   cv::Mat labels;
   const int n = cv::connectedComponents(mask, labels, 8, CV_32S);
   std::vector<uint8_t> keep_label(n, 0);
-  for (const cv::Point& p : full.touch_points) keep_label[labels.at<int>(p)] = 255;
+  for (const cv::Point& p : full.touch_points) keep_label[labels.at<int>(p - roi.tl())] = 255;
   keep_label[0] = 0;
   for (int y = 0; y < labels.rows; ++y) {
     const int* l = labels.ptr<int>(y);
@@ -632,14 +643,15 @@ FreeSpace FreeSpaceExtractor::extract(cv::InputArray imageIn) {
       for (int x = 0; x < labels.cols; ++x) k[x] |= fill[l[x]];
     }
     mask &= full_domain;
-    if (!full.body.empty()) mask &= ~full.body;
+    if (!full_body.empty()) mask &= ~full_body;
   }
   if (o.margin > 0) {  // a safety margin: boundaries are uncertain by about a pixel
     cv::Mat inner;
     cv::erode(mask, inner, disc(o.margin));
     mask = inner;
   }
-  out.mask = mask;
+  out.mask = cv::Mat::zeros(camera.imageSize(), CV_8U);
+  mask.copyTo(out.mask(roi));
   if (out.threshold_method == ThresholdMethod::CompetingFronts) {
     // How decisively the outline was drawn: the share of the pixels two to
     // three pixels outside it that the floor front reached clearly later
@@ -648,13 +660,13 @@ FreeSpace FreeSpaceExtractor::extract(cv::InputArray imageIn) {
     cv::dilate(mask, outside, disc(3));
     cv::dilate(mask, near, disc(1));
     outside &= ~near & full_domain;
-    if (!full.body.empty()) outside &= ~full.body;
+    if (!full_body.empty()) outside &= ~full_body;
     size_t total = 0, decisive = 0;
     for (int y = 0; y < outside.rows; ++y)
       for (int x = 0; x < outside.cols; ++x) {
         if (!outside.at<uint8_t>(y, x)) continue;
         ++total;
-        const float f = out.distance.at<float>(y, x), n = out.non_floor_distance.at<float>(y, x);
+        const float f = distance.at<float>(y, x), n = non_floor.at<float>(y, x);
         decisive += !(f < beyond) || f - n > 0.02f;
       }
     out.confidence = total ? static_cast<double>(decisive) / total : 1.0;
@@ -662,7 +674,7 @@ FreeSpace FreeSpaceExtractor::extract(cv::InputArray imageIn) {
 
   std::vector<std::vector<cv::Point>> contours;
   std::vector<cv::Vec4i> hierarchy;
-  cv::findContours(mask.clone(), contours, hierarchy, cv::RETR_CCOMP, cv::CHAIN_APPROX_NONE);
+  cv::findContours(mask.clone(), contours, hierarchy, cv::RETR_CCOMP, cv::CHAIN_APPROX_NONE, roi.tl());
   for (size_t i = 0; i < contours.size(); ++i) {
     if (contours[i].size() < 3) continue;
     (hierarchy[i][3] < 0 ? out.outlines : out.holes).push_back(toPolygon(contours[i], o.polygon_tolerance));
