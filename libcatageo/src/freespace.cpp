@@ -528,24 +528,30 @@ FreeSpace FreeSpaceExtractor::extract(cv::InputArray imageIn) {
     if (d.competing) nonFloorFront(d.work, wc, w.above_horizon, out.non_floor_distance);
     floorFront(d.work, wc, out.distance, out.threshold);
   } else {
-    // A first pass, coarser when d.probe is set: the floor it finds, well
-    // inside its threshold and won against the non-floor front, teaches
-    // the model how the floor looks farther out (GrabCut-like); then both
-    // fronts run again at the working resolution, the non-floor one also
-    // from what clearly does not look like floor (objects standing on the
-    // floor, which no wall connects to).
-    Level& lv = d.probe ? *d.probe : d.work;
+    // A first pass, coarser when there is a probe level: the floor it
+    // finds, well inside its threshold and won against the non-floor front,
+    // teaches the model how the floor looks farther out (GrabCut-like); then
+    // both fronts run again at the working resolution, the non-floor one
+    // also from what clearly does not look like floor (objects standing on
+    // the floor, which no wall connects to).
+    Level* first_level = &d.work;
     Cues pc;
     if (d.probe) {
-      cv::Mat img;
-      cv::resize(wc.img, img, lv.size, 0, 0, cv::INTER_AREA);
-      cuesOf(lv, img, pc);
-      // A probe seed is used where its sector's working seeds are.
+      // A probe seed is used where its sector's working seeds are; with
+      // none of them used, the first pass stays at the working resolution.
       std::vector<uint8_t> sector_used(kSectors, 0);
       for (size_t i = 0; i < w.seeds.size(); ++i) sector_used[w.seed_sector[i]] |= wc.keep[i];
-      for (int sector : lv.layout.seed_sector) pc.keep.push_back(sector_used[sector]);
+      for (int sector : d.probe->layout.seed_sector) pc.keep.push_back(sector_used[sector]);
+      if (std::find(pc.keep.begin(), pc.keep.end(), 1) != pc.keep.end()) {
+        first_level = d.probe.get();
+        cv::Mat img;
+        cv::resize(wc.img, img, first_level->size, 0, 0, cv::INTER_AREA);
+        cuesOf(*first_level, img, pc);
+      }
     }
-    Cues& c = d.probe ? pc : wc;
+    Level& lv = *first_level;
+    const bool coarse = first_level != &d.work;
+    Cues& c = coarse ? pc : wc;
     appearanceCosts(lv, c);
     cv::Mat distance, non_floor;
     double threshold = 0.0;
@@ -557,7 +563,7 @@ FreeSpace FreeSpaceExtractor::extract(cv::InputArray imageIn) {
       first &= (non_floor - distance) > static_cast<float>(0.25 * o.competing_limit);
     }
     cv::erode(first, first, disc(2));
-    if (d.probe) {
+    if (coarse) {
       cv::resize(first, first, d.work.size, 0, 0, cv::INTER_NEAREST);
       first &= domain;
     }
@@ -623,7 +629,8 @@ FreeSpace FreeSpaceExtractor::extract(cv::InputArray imageIn) {
   cv::Mat labels;
   const int n = cv::connectedComponents(mask, labels, 8, CV_32S);
   std::vector<uint8_t> keep_label(n, 0);
-  for (const cv::Point& p : full.touch_points) keep_label[labels.at<int>(p - roi.tl())] = 255;
+  for (const cv::Point& p : full.touch_points)  // outside the box the mask is 0: nothing to touch
+    if (roi.contains(p)) keep_label[labels.at<int>(p - roi.tl())] = 255;
   keep_label[0] = 0;
   for (int y = 0; y < labels.rows; ++y) {
     const int* l = labels.ptr<int>(y);
