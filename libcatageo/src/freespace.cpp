@@ -639,11 +639,18 @@ FreeSpace FreeSpaceExtractor::extract(cv::InputArray imageIn) {
   }
   // Fill small holes (texture, specks); the blind spot is never free.
   {
+    // (Areas counted here, not by connectedComponentsWithStats: its
+    // parallel form allocates in OpenCV's worker threads and frees in the
+    // caller's, which ThreadSanitizer cannot follow through TBB.)
     const cv::Mat holes = ~mask & full_domain;
-    cv::Mat stats, centroids;
-    const int m = cv::connectedComponentsWithStats(holes, labels, stats, centroids, 4, CV_32S);
+    const int m = cv::connectedComponents(holes, labels, 4, CV_32S);
+    std::vector<int> area(m, 0);
+    for (int y = 0; y < labels.rows; ++y) {
+      const int* l = labels.ptr<int>(y);
+      for (int x = 0; x < labels.cols; ++x) ++area[l[x]];
+    }
     std::vector<uint8_t> fill(m, 0);
-    for (int l = 1; l < m; ++l) fill[l] = stats.at<int>(l, cv::CC_STAT_AREA) < o.min_hole_area ? 255 : 0;
+    for (int l = 1; l < m; ++l) fill[l] = area[l] < o.min_hole_area ? 255 : 0;
     for (int y = 0; y < labels.rows; ++y) {
       const int* l = labels.ptr<int>(y);
       uint8_t* k = mask.ptr<uint8_t>(y);
