@@ -63,6 +63,12 @@ MirrorParameters mirrorParameters(const MirrorGeometry& mirror) {
   return {d / n, (d - 2.0 * p) / n};  // elliptic
 }
 
+struct UnifiedCamera::Masks {
+  std::once_flag domain_once, footprint_once, core_once, robot_once;
+  cv::Mat domain, footprint, robot;
+  double core = 0.0;
+};
+
 UnifiedCamera::UnifiedCamera(const CameraParameters& p) : p_(p) {
   require(p.image_size.width > 0 && p.image_size.height > 0,
           "image size must be positive (got " + std::to_string(p.image_size.width) + "x" +
@@ -95,12 +101,6 @@ UnifiedCamera::UnifiedCamera(const CameraParameters& p) : p_(p) {
   if (!p.body_mask.empty()) p_.body_mask = p.body_mask != 0;
   masks_ = std::make_shared<Masks>();
 }
-
-struct UnifiedCamera::Masks {
-  std::once_flag domain_once, footprint_once, core_once, robot_once;
-  cv::Mat domain, footprint, robot;
-  double core = 0.0;
-};
 
 UnifiedCamera UnifiedCamera::fromMirror(const MirrorGeometry& mirror, double lens_scale,
                                         cv::Size image_size, cv::Point2d principal_point,

@@ -208,8 +208,7 @@ struct Layout {
   cv::Mat domain;            // the mirror's image
   cv::Mat body;              // the body mask (0/255) or empty
   cv::Mat body_band;         // the body and a band around it where its own edges lie
-  cv::Mat touch_ring;        // the floor component touches it
-  std::vector<cv::Point> touch_points;  // its pixels
+  std::vector<cv::Point> touch_points;  // the ring the floor component touches
   std::vector<cv::Point> seeds;  // the ring just outside the footprint, near the robot
   std::vector<int> seed_sector;
   cv::Mat above_horizon;     // never floor: where the non-floor front starts
@@ -233,7 +232,7 @@ struct Layout {
     // mix the body's colour with the floor's.
     const int margin = std::max(1, static_cast<int>(std::ceil(o.seed_margin * px)));
     const int gap_px = std::max(1, static_cast<int>(std::lround(2.0 * px)));
-    cv::Mat ring, wide, gap;
+    cv::Mat ring, wide, gap, touch_ring;
     cv::dilate(footprint, ring, disc(margin + gap_px));
     cv::dilate(footprint, wide, disc(margin + gap_px + 1));
     cv::dilate(footprint, gap, disc(gap_px));

@@ -159,10 +159,10 @@ FreeSpaceMesh::FreeSpaceMesh(cv::InputArray free_mask, const UnifiedCamera& came
   // The robot's own footprint is free: the robot stands there, and a plan
   // from the robot starts inside it. Clearance is measured to the outline
   // of the whole, so never to the footprint.
-  const cv::Mat footprint = camera.robotFootprint();
-  if (cv::countNonZero((m != 0) & camera.domainMask()) == 0)
+  const cv::Mat extracted = (m != 0) & camera.domainMask();
+  if (cv::countNonZero(extracted) == 0)
     throw PlanningError(PlanningError::Reason::EmptyFreeSpace, "the free space is empty");
-  const cv::Mat free = detail::joinFootprint((m != 0) & camera.domainMask(), footprint);
+  const cv::Mat free = detail::joinFootprint(extracted, camera.robotFootprint());
   try {
     impl_->mesh = meshFromMask(free, options);
   } catch (const SizeLimitError&) {
