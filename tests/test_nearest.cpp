@@ -79,3 +79,49 @@ TEST(NearestPoints, EmptyAndSinglePoint) {
   EXPECT_DOUBLE_EQ(one.nearestSquared({0.0, 0.0}), 25.0);
   EXPECT_DOUBLE_EQ(one.nearestSquared({1e6, -1e6}), (1e6 - 3.0) * (1e6 - 3.0) + (1e6 + 4.0) * (1e6 + 4.0));
 }
+
+// Queries along paths (small steps, now and then a jump, some far outside
+// the box): the batch gives exactly what one query at a time gives, and
+// what brute force gives.
+template <int D>
+void expectAlongMatchesOneByOne(const std::vector<std::array<double, D>>& pts, std::array<double, D> q, double step,
+                                double jump, unsigned seed) {
+  std::mt19937 rng(seed);
+  std::normal_distribution<double> g(0.0, 1.0);
+  std::uniform_int_distribution<int> every(0, 99);
+  std::vector<std::array<double, D>> path;
+  for (int n = 0; n < 3000; ++n) {
+    const double s = every(rng) == 0 ? jump : step;
+    for (int k = 0; k < D; ++k) q[k] += s * g(rng);
+    path.push_back(q);
+  }
+  const NearestPoints<D> index(pts);
+  std::vector<double> along;
+  index.nearestSquaredAlong(path, along);
+  ASSERT_EQ(along.size(), path.size());
+  for (size_t i = 0; i < path.size(); ++i) {
+    int at = -1;
+    ASSERT_EQ(along[i], index.nearestSquared(path[i])) << "query " << i;
+    ASSERT_EQ(along[i], bruteForce<D>(pts, path[i], at)) << "query " << i;
+  }
+}
+
+TEST(NearestPoints, QueriesAlongAPathMatchOneByOne) {
+  std::vector<std::array<double, 2>> plane;
+  for (int i = 0; i < 3000; ++i) {
+    const double t = 2.0 * M_PI * i / 3000.0, r = 200.0 + 40.0 * std::sin(5.0 * t);
+    plane.push_back({400.0 + r * std::cos(t), 300.0 + r * std::sin(t)});
+  }
+  expectAlongMatchesOneByOne<2>(plane, {400.0, 300.0}, 0.25, 150.0, 3);
+  expectAlongMatchesOneByOne<2>(plane, {400.0, 300.0}, 2.0, 600.0, 4);  // wanders far outside
+  std::vector<std::array<double, 3>> rays;
+  for (int i = 0; i < 4000; ++i) {
+    const double t = 2.0 * M_PI * i / 4000.0, polar = 2.0 + 0.3 * std::cos(3.0 * t);
+    rays.push_back({std::sin(polar) * std::cos(t), std::sin(polar) * std::sin(t), std::cos(polar)});
+  }
+  expectAlongMatchesOneByOne<3>(rays, {0.0, 0.0, -1.0}, 0.002, 0.3, 5);
+  std::vector<double> none;
+  NearestPoints<2>().nearestSquaredAlong({{1.0, 2.0}, {3.0, 4.0}}, none);
+  ASSERT_EQ(none.size(), 2u);
+  EXPECT_TRUE(std::isinf(none[0]) && std::isinf(none[1]));
+}

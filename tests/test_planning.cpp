@@ -164,6 +164,25 @@ TEST(Planning, ExactClearanceMatchesTheDistanceToTheBoundary) {
     EXPECT_NEAR(space.clearanceAt(p, PathMetric::Sphere), sphere_best, 1.5 * sphereAngle(cam, p, p + cv::Point2d(1, 0)));
   }
   EXPECT_TRUE(std::isnan(space.clearanceAt({399.5, 299.5 - 590}, PathMetric::Floor)));
+  // Along a path (a spiral in quarter-pixel steps, out of the disc and
+  // beyond the floor's horizon): the batch gives exactly the single values.
+  std::vector<cv::Point2d> path;
+  for (int i = 0; i < 2400; ++i) {
+    const double t = i / 2400.0, a = 12.0 * CV_PI * t;
+    path.push_back(c + (0.2 + 80.0 * t) * cv::Point2d(std::cos(a), std::sin(a)));
+  }
+  path.push_back({399.5, 299.5 - 590});
+  for (PathMetric m : {PathMetric::Euclidean, PathMetric::Floor, PathMetric::Sphere, PathMetric::Riemannian}) {
+    const std::vector<double> along = space.clearanceAlong(path, m);
+    ASSERT_EQ(along.size(), path.size());
+    for (size_t i = 0; i < path.size(); ++i) {
+      const double one = space.clearanceAt(path[i], m);
+      if (std::isnan(one))
+        EXPECT_TRUE(std::isnan(along[i])) << toString(m) << " at " << path[i];
+      else
+        ASSERT_EQ(along[i], one) << toString(m) << " at " << path[i];
+    }
+  }
 }
 
 TEST(Planning, PlannersShareOneMeshAndTheDefaultIsTheFloorMetric) {

@@ -144,6 +144,35 @@ struct FreeSpaceMesh::Impl {
     if (p.plane.empty()) return kNaN;
     return std::sqrt(p.plane.nearestSquared({a[0], a[1]}));
   }
+  // exactClearance at each of `points`, the same values; consecutive
+  // points near each other (a path) share their candidate boundary samples.
+  std::vector<double> exactClearanceAlong(PathMetric m, const std::vector<cv::Point2d>& points) const {
+    const PerMetric& p = of(m);
+    std::vector<double> out(points.size(), kNaN);
+    std::vector<size_t> at;  // the points with an ambient point
+    std::vector<std::array<double, 2>> plane;
+    std::vector<std::array<double, 3>> rays;
+    for (size_t i = 0; i < points.size(); ++i) {
+      std::array<double, 3> a;
+      if (!ambient(m, points[i], a)) continue;
+      at.push_back(i);
+      if (m == PathMetric::Sphere)
+        rays.push_back(a);
+      else
+        plane.push_back({a[0], a[1]});
+    }
+    std::vector<double> squared;
+    if (m == PathMetric::Sphere) {
+      if (p.rays.empty()) return out;
+      p.rays.nearestSquaredAlong(rays, squared);
+      for (size_t k = 0; k < at.size(); ++k) out[at[k]] = 2.0 * std::asin(std::min(1.0, 0.5 * std::sqrt(squared[k])));
+    } else {
+      if (p.plane.empty()) return out;
+      p.plane.nearestSquaredAlong(plane, squared);
+      for (size_t k = 0; k < at.size(); ++k) out[at[k]] = std::sqrt(squared[k]);
+    }
+    return out;
+  }
 };
 
 FreeSpaceMesh::FreeSpaceMesh(cv::InputArray free_mask, const UnifiedCamera& camera, const CdtOptions& options,
@@ -205,6 +234,10 @@ const FastMarching& FreeSpaceMesh::solver(PathMetric metric) const { return *imp
 
 double FreeSpaceMesh::clearanceAt(const cv::Point2d& p, PathMetric metric) const {
   return impl_->exactClearance(resolve(metric), p);
+}
+
+std::vector<double> FreeSpaceMesh::clearanceAlong(const std::vector<cv::Point2d>& points, PathMetric metric) const {
+  return impl_->exactClearanceAlong(resolve(metric), points);
 }
 
 // --- PathPlanner -------------------------------------------------------------
@@ -342,19 +375,20 @@ void resampleForControllers(PlannedPath& out, const Impl& d, const FloorPlane& f
   const double total = s.back(), step = d.options.step_m;
   const int n = std::max(1, static_cast<int>(std::ceil(total / step - 1e-9)));
   size_t k = 0;
+  std::vector<cv::Point2d> samples;
   for (int i = 0; i <= n; ++i) {
     const double si = std::min(total, i * step);
     while (k + 2 < s.size() && s[k + 1] < si) ++k;
     const double span = s[k + 1] - s[k];
     const double t = span > 0.0 ? std::clamp((si - s[k]) / span, 0.0, 1.0) : 0.0;
     out.path_m.push_back(xy[k] + (xy[k + 1] - xy[k]) * t);
-    const cv::Point2d p = px[k] + (px[k + 1] - px[k]) * t;
+    samples.push_back(px[k] + (px[k + 1] - px[k]) * t);
     out.s_m.push_back(si);
-    const double c_m = d.space->clearanceAt(p, PathMetric::Floor);
-    out.clearance_along_m.push_back(c_m);
-    const double c = d.metric == PathMetric::Floor ? c_m : d.space->clearanceAt(p, d.metric);
-    out.velocity_mps.push_back(d.options.max_speed * speedOf(c));
   }
+  out.clearance_along_m = d.space->clearanceAlong(samples, PathMetric::Floor);
+  const std::vector<double> c =
+      d.metric == PathMetric::Floor ? out.clearance_along_m : d.space->clearanceAlong(samples, d.metric);
+  for (double ci : c) out.velocity_mps.push_back(d.options.max_speed * speedOf(ci));
   for (size_t i = 0; i < out.path_m.size(); ++i) {
     const cv::Vec2d a = out.path_m[i > 0 && i + 1 == out.path_m.size() ? i - 1 : i];
     const cv::Vec2d b = out.path_m[i > 0 && i + 1 == out.path_m.size() ? i : i + 1];
@@ -415,13 +449,11 @@ PlannedPath PathPlanner::plan(const cv::Point2d& startIn, const cv::Point2d& goa
   if (has_floor) out.length_m = metricLength(MetricField::floor(cam, floor), path);
 
   auto along = [&](PathMetric m, std::vector<double>& values, double& lo, double& mean) {
-    values.clear();
+    values = d.space->clearanceAlong(path, m);
     double sum = 0.0;
     size_t k = 0;
     lo = INFINITY;
-    for (const cv::Point2d& p : path) {
-      const double v = d.space->clearanceAt(p, m);
-      values.push_back(v);
+    for (const double v : values) {
       if (std::isfinite(v)) {
         lo = std::min(lo, v);
         sum += v;

@@ -263,11 +263,19 @@ void bindPlanning(py::module_& m) {
           "clearance_at",
           [](const FreeSpaceMesh& f, ArrayLike p, const py::object& metric) {
             const PathMetric pm = metricArg(metric);
-            return mapPixels<double>(p, "p", [&](const cv::Point2d& q) { return f.clearanceAt(q, pm); });
+            // One clearanceAlong() call: the points of a path share their search.
+            const PointsArg a = pointsArg(p, "p", 2);
+            std::vector<cv::Point2d> points(static_cast<size_t>(a.mat.rows));
+            for (int i = 0; i < a.mat.rows; ++i) points[i] = {a.mat.at<double>(i, 0), a.mat.at<double>(i, 1)};
+            std::vector<double> c = released([&] { return f.clearanceAlong(points, pm); });
+            py::array_t<double> out(static_cast<py::ssize_t>(c.size()));
+            std::copy(c.begin(), c.end(), out.mutable_data());
+            return a.single ? py::object(out[py::int_(0)]) : py::object(out);
           },
           py::arg("p"), py::arg("metric"),
           "The exact clearance at points (one (x, y) or N x 2): the distance in `metric` to the\n"
-          "nearest point of the mesh's boundary; NaN beyond the floor's horizon.")
+          "nearest point of the mesh's boundary; NaN beyond the floor's horizon. Points in path\n"
+          "order (near each other) are answered several times faster than scattered ones.")
       .def_property_readonly("mesh_seconds", &FreeSpaceMesh::meshSeconds, "Time to mesh [s].");
 
   py::class_<Planner>(m, "PathPlanner",

@@ -153,6 +153,9 @@ class CATAGEO_EXPORT FreeSpaceMesh {
   /// nearest point of the mesh's boundary (sampled every half pixel); NaN
   /// where p has no point in the metric (beyond the floor's horizon).
   double clearanceAt(const cv::Point2d& p, PathMetric metric) const;
+  /// clearanceAt() of each point, the same values, in one call: several
+  /// times faster along a path, where consecutive points are close.
+  std::vector<double> clearanceAlong(const std::vector<cv::Point2d>& points, PathMetric metric) const;
   double meshSeconds() const;
 
  private:
