@@ -23,6 +23,7 @@
 #include <algorithm>
 #include <cstdio>
 #include <cstring>
+#include <filesystem>
 #include <fstream>
 #include <string>
 #include <vector>
@@ -72,8 +73,8 @@ int main(int argc, char** argv) {
     std::ifstream in(base + ".json");
     const nlohmann::json j = nlohmann::json::parse(in);
     const UnifiedCamera cam = readCalibration(base + ".yaml");
-    cv::Mat image = cv::imread(base + ".png");
-    if (image.empty()) image = cv::imread(base + ".jpg");
+    // The bundled samples are PNG; the 1280x1024 tuning scene is stored as JPEG.
+    const cv::Mat image = cv::imread(base + (std::filesystem::exists(base + ".png") ? ".png" : ".jpg"));
     const cv::Point2d start = scenePixel(cam, j, "start"), goal = scenePixel(cam, j, "goal");
     NavigatorOptions no;
     no.riemannian.snap = no.euclidean.snap = true;  // a start or goal just outside a mask is no benchmark failure

@@ -309,26 +309,47 @@ void fillFromSamples(GridMetricData& d, cv::InputArray tensorsIn, cv::InputArray
   if (t.empty() || t.channels() != 3 || (t.depth() != CV_32F && t.depth() != CV_64F))
     throw InvalidArgument("grid metric: expected a non-empty CV_32FC3 or CV_64FC3 image");
   const cv::Mat domain = checkedDomain(domainIn, t.size(), "grid metric");
-  d.allocate(t.size());
+  // A metric of the same size (a new one per frame) is rewritten pixel by
+  // pixel below, and its padding is still undefined: no fill first.
+  if (d.width != t.cols || d.height != t.rows || d.g.size() != 3 * d.padded()) d.allocate(t.size());
   d.field.reset();
+  bool any_obtuse = false;
+  size_t defined = 0;
   for (int y = 0; y < t.rows; ++y) {
     const uint8_t* dom = domain.empty() ? nullptr : domain.ptr<uint8_t>(y);
     const float* tf = t.depth() == CV_32F ? t.ptr<float>(y) : nullptr;
     const double* td = t.depth() == CV_64F ? t.ptr<double>(y) : nullptr;
     for (int x = 0; x < t.cols; ++x) {
-      if (dom && !dom[x]) continue;
+      const int i = d.index(x, y);
+      float* g = &d.g[3 * i];
       const double g11 = tf ? tf[3 * x] : td[3 * x], g12 = tf ? tf[3 * x + 1] : td[3 * x + 1],
                    g22 = tf ? tf[3 * x + 2] : td[3 * x + 2];
-      if (!isSpd(g11, g12, g22)) continue;
-      const int i = d.index(x, y);
-      d.g[3 * i] = static_cast<float>(g11);
-      d.g[3 * i + 1] = static_cast<float>(g12);
-      d.g[3 * i + 2] = static_cast<float>(g22);
+      if ((dom && !dom[x]) || !isSpd(g11, g12, g22)) {
+        g[0] = g[1] = g[2] = kNaNf;
+        d.defined[i] = 0;
+        continue;
+      }
+      g[0] = static_cast<float>(g11);
+      g[1] = static_cast<float>(g12);
+      g[2] = static_cast<float>(g22);
       // float rounding may break positive definiteness of a near-singular G
-      d.defined[i] = isSpd(d.g[3 * i], d.g[3 * i + 1], d.g[3 * i + 2]) ? 1 : 0;
+      d.defined[i] = isSpd(g[0], g[1], g[2]) ? 1 : 0;
+      if (!d.defined[i]) continue;
+      ++defined;
+      for (int k = 0; k < 4; ++k) any_obtuse = any_obtuse || detail::obtuseAt(g, k);
     }
   }
-  d.deriveStencils();
+  if (any_obtuse) {
+    d.deriveStencils();
+    return;
+  }
+  // All acute (a bounded-anisotropy metric): no splits to derive.
+  d.obtuse.assign(d.padded(), 0);
+  d.has_far.assign(d.padded(), 0);
+  d.far.clear();
+  d.far_row.assign(d.height + 3, 0);
+  d.defined_count = defined;
+  d.obtuse_count = d.unsplit_count = 0;
 }
 
 }  // namespace
