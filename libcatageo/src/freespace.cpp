@@ -594,35 +594,53 @@ FreeSpace FreeSpaceExtractor::extract(cv::InputArray imageIn) {
     }
   }
 
-  // Back to full resolution: the distances are interpolated (unreached,
-  // NaN, as far), so the outline falls between working pixels.
-  auto upsample = [&](cv::Mat& m, float unreached) {
-    if (m.empty()) return;
-    cv::Mat f = m.clone();
-    f.setTo(unreached, f != f);
-    if (f.size() != camera.imageSize()) cv::resize(f, f, camera.imageSize(), 0, 0, cv::INTER_LINEAR);
+  // Back to full resolution: the distances are interpolated bilinearly, so
+  // the outline falls between working pixels. An unreached working pixel
+  // (NaN) makes the full-resolution pixels it weighs in NaN, never free:
+  // the outline stays within the reached pixels, on the safe side.
+  auto upsample = [&](cv::Mat& m) {
+    if (m.empty() || m.size() == camera.imageSize()) return;
+    cv::Mat f;
+    cv::resize(m, f, camera.imageSize(), 0, 0, cv::INTER_LINEAR);
     m = f;
   };
-  // Unreached counts as just beyond where the fronts stopped: interpolating
-  // towards a huge value would move the outline.
+  upsample(out.distance);
+  upsample(out.non_floor_distance);
+  upsample(out.floor_likelihood);
+  // Where the fronts stopped: beyond it, a pixel was not reached.
   const float beyond = static_cast<float>(2.0 * (d.competing ? std::min(o.max_distance, o.competing_limit) : o.max_distance));
-  upsample(out.distance, beyond);
-  upsample(out.non_floor_distance, beyond);
-  upsample(out.floor_likelihood, 0.0f);
   const Layout& full = d.full;
   const cv::Rect& roi = d.post;
   const cv::Mat full_domain = full.domain(roi), full_body = full.body.empty() ? cv::Mat() : full.body(roi);
   const cv::Mat distance = out.distance(roi), non_floor = d.competing ? out.non_floor_distance(roi) : cv::Mat();
-  cv::Mat mask = (distance <= out.threshold) & full_domain;
-  if (d.competing) mask &= ~(non_floor < distance);  // the non-floor front came first
-  if (!full_body.empty()) mask &= ~full_body;
+  // Free: within the threshold (compared in float, as cv::compare does),
+  // in the mirror, not where the non-floor front came first, not body.
+  cv::Mat mask(roi.size(), CV_8U);
+  const float threshold = static_cast<float>(out.threshold);
+  for (int y = 0; y < mask.rows; ++y) {
+    const float* dist = distance.ptr<float>(y);
+    const float* nf = d.competing ? non_floor.ptr<float>(y) : nullptr;
+    const uint8_t* dom = full_domain.ptr<uint8_t>(y);
+    const uint8_t* body = full_body.empty() ? nullptr : full_body.ptr<uint8_t>(y);
+    uint8_t* m = mask.ptr<uint8_t>(y);
+    for (int x = 0; x < mask.cols; ++x)
+      m[x] = dist[x] <= threshold && dom[x] && !(nf && nf[x] < dist[x]) && !(body && body[x]) ? 255 : 0;
+  }
+  // mask & domain & ~body, in place.
+  auto keepOnFloor = [&](cv::Mat& m) {
+    for (int y = 0; y < m.rows; ++y) {
+      uint8_t* k = m.ptr<uint8_t>(y);
+      const uint8_t* dom = full_domain.ptr<uint8_t>(y);
+      const uint8_t* body = full_body.empty() ? nullptr : full_body.ptr<uint8_t>(y);
+      for (int x = 0; x < m.cols; ++x) k[x] = dom[x] && !(body && body[x]) ? k[x] : 0;
+    }
+  };
 
   if (o.morphology_radius > 0) {
     const cv::Mat k = disc(o.morphology_radius);
     cv::morphologyEx(mask, mask, cv::MORPH_OPEN, k);
     cv::morphologyEx(mask, mask, cv::MORPH_CLOSE, k);
-    mask &= full_domain;
-    if (!full_body.empty()) mask &= ~full_body;
+    keepOnFloor(mask);
   }
   // Keep what touches the seed ring: the floor the robot stands on.
   cv::Mat labels;
@@ -641,7 +659,13 @@ FreeSpace FreeSpaceExtractor::extract(cv::InputArray imageIn) {
     // (Areas counted here, not by connectedComponentsWithStats: its
     // parallel form allocates in OpenCV's worker threads and frees in the
     // caller's, which ThreadSanitizer cannot follow through TBB.)
-    const cv::Mat holes = ~mask & full_domain;
+    cv::Mat holes(mask.size(), CV_8U);
+    for (int y = 0; y < mask.rows; ++y) {
+      const uint8_t* k = mask.ptr<uint8_t>(y);
+      const uint8_t* dom = full_domain.ptr<uint8_t>(y);
+      uint8_t* h = holes.ptr<uint8_t>(y);
+      for (int x = 0; x < mask.cols; ++x) h[x] = !k[x] && dom[x] ? 255 : 0;
+    }
     const int m = cv::connectedComponents(holes, labels, 4, CV_32S);
     std::vector<int> area(m, 0);
     for (int y = 0; y < labels.rows; ++y) {
@@ -655,8 +679,7 @@ FreeSpace FreeSpaceExtractor::extract(cv::InputArray imageIn) {
       uint8_t* k = mask.ptr<uint8_t>(y);
       for (int x = 0; x < labels.cols; ++x) k[x] |= fill[l[x]];
     }
-    mask &= full_domain;
-    if (!full_body.empty()) mask &= ~full_body;
+    keepOnFloor(mask);
   }
   if (o.margin > 0) {  // a safety margin: boundaries are uncertain by about a pixel
     cv::Mat inner;
@@ -672,16 +695,20 @@ FreeSpace FreeSpaceExtractor::extract(cv::InputArray imageIn) {
     cv::Mat outside, near;
     cv::dilate(mask, outside, disc(3));
     cv::dilate(mask, near, disc(1));
-    outside &= ~near & full_domain;
-    if (!full_body.empty()) outside &= ~full_body;
     size_t total = 0, decisive = 0;
-    for (int y = 0; y < outside.rows; ++y)
+    for (int y = 0; y < outside.rows; ++y) {
+      const uint8_t* o = outside.ptr<uint8_t>(y);
+      const uint8_t* in = near.ptr<uint8_t>(y);
+      const uint8_t* dom = full_domain.ptr<uint8_t>(y);
+      const uint8_t* body = full_body.empty() ? nullptr : full_body.ptr<uint8_t>(y);
+      const float* fd = distance.ptr<float>(y);
+      const float* nd = non_floor.ptr<float>(y);
       for (int x = 0; x < outside.cols; ++x) {
-        if (!outside.at<uint8_t>(y, x)) continue;
+        if (!o[x] || in[x] || !dom[x] || (body && body[x])) continue;
         ++total;
-        const float f = distance.at<float>(y, x), n = non_floor.at<float>(y, x);
-        decisive += !(f < beyond) || f - n > 0.02f;
+        decisive += !(fd[x] < beyond) || fd[x] - nd[x] > 0.02f;
       }
+    }
     out.confidence = total ? static_cast<double>(decisive) / total : 1.0;
   }
 
