@@ -286,3 +286,30 @@ TEST(FreeSpace, TheEdgeMetricsBoundKeepsEveryLatticeTriangleAcute) {
   EXPECT_NEAR(p[0], q[0] + q[2], 1e-5 * (q[0] + q[2]));  // rank one: k1 is the trace
   EXPECT_NEAR(p[1] + p[3], 1.0, 1e-5);
 }
+
+TEST(FreeSpace, TheWorkingImageIsTheAreaAverageOpenCvMakes) {
+  // Against cv::resize with INTER_AREA of the full-resolution float image:
+  // every depth and channel count the extractor takes, the samples'
+  // working sizes (non-integer scales), an exact half, odd sizes.
+  cv::RNG rng(9);
+  struct Case {
+    cv::Size from, to;
+  };
+  for (const Case& c : {Case{{800, 600}, {446, 334}}, Case{{1280, 1024}, {418, 334}}, Case{{640, 480}, {320, 240}},
+                        Case{{97, 61}, {40, 33}}, Case{{50, 50}, {49, 13}}}) {
+    for (int type : {CV_8UC3, CV_8UC1, CV_8UC4, CV_8UC2, CV_16UC3, CV_32FC3, CV_64FC1}) {
+      cv::Mat image(c.from, type);
+      const double top = CV_MAT_DEPTH(type) == CV_8U ? 256 : CV_MAT_DEPTH(type) == CV_16U ? 65536 : 1.0;
+      rng.fill(image, cv::RNG::UNIFORM, 0, top);
+      cv::Mat expect;
+      cv::resize(detail::workingImage(image), expect, c.to, 0, 0, cv::INTER_AREA);
+      const cv::Mat got = detail::workingImage(image, c.to);
+      ASSERT_EQ(got.type(), expect.type()) << c.from << " -> " << c.to << " type " << type;
+      ASSERT_EQ(got.size(), expect.size());
+      EXPECT_LT(cv::norm(got, expect, cv::NORM_INF), 2e-6) << c.from << " -> " << c.to << " type " << type;
+    }
+  }
+  const cv::Mat same(20, 30, CV_8UC3, cv::Scalar(10, 20, 30));
+  EXPECT_EQ(cv::norm(detail::workingImage(same, same.size()), detail::workingImage(same), cv::NORM_INF), 0.0);
+  EXPECT_THROW(detail::workingImage(same, {31, 20}), InvalidArgument);
+}

@@ -427,9 +427,7 @@ FreeSpace FreeSpaceExtractor::extract(cv::InputArray imageIn) {
   };
   Cues wc;
   {
-    cv::Mat img = detail::workingImage(image);
-    if (d.work.size != img.size()) cv::resize(img, img, d.work.size, 0, 0, cv::INTER_AREA);
-    cuesOf(d.work, img, wc);
+    cuesOf(d.work, detail::workingImage(image, d.work.size), wc);
   }
   wc.keep.assign(w.seeds.size(), 1);
   if (d.appearance > 0.0) d.model.learn(wc.img, w.seeds, w.seed_sector, kSectors, wc.keep);

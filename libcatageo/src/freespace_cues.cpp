@@ -40,6 +40,67 @@ void blur(cv::Mat& m, double sigma) {
   if (sigma > 0.0) cv::GaussianBlur(m, m, cv::Size(0, 0), sigma, sigma, cv::BORDER_REFLECT);
 }
 
+// One axis of area resampling as cv::resize's INTER_AREA weighs it: each
+// destination pixel d takes the source pixels s it covers, with their
+// shares w of it (summing to 1).
+struct AreaTap {
+  int d, s;
+  float w;
+};
+
+std::vector<AreaTap> areaTaps(int ssize, int dsize) {
+  const double scale = 1.0 / (static_cast<double>(dsize) / ssize);
+  std::vector<AreaTap> taps;
+  for (int d = 0; d < dsize; ++d) {
+    const double f1 = d * scale, f2 = f1 + scale, cell = std::min(scale, ssize - f1);
+    int s2 = std::min(static_cast<int>(std::floor(f2)), ssize - 1);
+    const int s1 = std::min(static_cast<int>(std::ceil(f1)), s2);
+    if (s1 - f1 > 1e-3) taps.push_back({d, s1 - 1, static_cast<float>((s1 - f1) / cell)});
+    for (int s = s1; s < s2; ++s) taps.push_back({d, s, static_cast<float>(1.0 / cell)});
+    if (f2 - s2 > 1e-3) taps.push_back({d, s2, static_cast<float>(std::min({f2 - s2, 1.0, cell}) / cell)});
+  }
+  return taps;
+}
+
+// Area-averages the first `cn` of src's channels into dst (CV_32F, cn
+// channels, its size), times `unit`: the same weights as cv::resize's
+// INTER_AREA, its sums in another order (equal to float rounding). Rows
+// first: each source row converted to float once and added into its
+// destination rows whole (OpenCV's vectorised convertTo and scaleAdd), so
+// that the per-pixel sums across columns are made on the destination's
+// rows only.
+void areaResize(const cv::Mat& src, int cn, double unit, cv::Mat& dst) {
+  const int cn_in = src.channels(), n = src.cols * cn_in;
+  const std::vector<AreaTap> xt = areaTaps(src.cols, dst.cols), yt = areaTaps(src.rows, dst.rows);
+  cv::Mat source_row(1, n, CV_32F), row(1, n, CV_32F);
+  int converted = -1;
+  size_t j = 0;
+  for (int dy = 0; dy < dst.rows; ++dy) {
+    row.setTo(0.0f);
+    for (; j < yt.size() && yt[j].d == dy; ++j) {
+      if (yt[j].s != converted) {
+        src.row(yt[j].s).reshape(1, 1).convertTo(source_row, CV_32F, unit);
+        converted = yt[j].s;
+      }
+      cv::scaleAdd(source_row, yt[j].w, row, row);
+    }
+    float* D = dst.ptr<float>(dy);
+    std::fill(D, D + dst.cols * cn, 0.0f);
+    const float* r = row.ptr<float>();
+    if (cn == 3) {
+      for (const AreaTap& t : xt) {
+        const float* p = r + cn_in * t.s;
+        float* q = D + 3 * t.d;
+        q[0] += t.w * p[0];
+        q[1] += t.w * p[1];
+        q[2] += t.w * p[2];
+      }
+    } else {
+      for (const AreaTap& t : xt) D[t.d] += t.w * r[cn_in * t.s];
+    }
+  }
+}
+
 }  // namespace
 
 cv::Mat workingImage(const cv::Mat& image) {
@@ -65,6 +126,27 @@ cv::Mat workingImage(const cv::Mat& image) {
   }
   cv::Mat out;
   src.convertTo(out, CV_MAKETYPE(CV_32F, src.channels()), scale);
+  return out;
+}
+
+cv::Mat workingImage(const cv::Mat& image, cv::Size size) {
+  if (image.empty()) throw InvalidArgument("free space: the image is empty");
+  if (size == image.size()) return workingImage(image);
+  if (size.width > image.cols || size.height > image.rows || size.width < 1 || size.height < 1)
+    throw InvalidArgument("free space: the working size must be within the image's");
+  if (image.channels() < 1 || image.channels() > 4) throw InvalidArgument("free space: 1 to 4 channels expected");
+  // BGRA: the alpha channel is no colour; two channels: grey and alpha.
+  const int cn = image.channels() == 4 ? 3 : image.channels() == 2 ? 1 : image.channels();
+  cv::Mat out(size, CV_MAKETYPE(CV_32F, cn));
+  double unit = 1.0;
+  switch (image.depth()) {
+    case CV_8U: unit = 1.0 / 255.0; break;
+    case CV_16U: unit = 1.0 / 65535.0; break;
+    case CV_32F:
+    case CV_64F: break;
+    default: throw InvalidArgument("free space: the image depth must be 8U, 16U, 32F or 64F");
+  }
+  areaResize(image, cn, unit, out);
   return out;
 }
 

@@ -17,6 +17,10 @@ namespace catageo::detail {
 /// The image as float32 in [0, 1]: one channel (grey) or three (BGR; a
 /// fourth, alpha, is dropped).
 cv::Mat workingImage(const cv::Mat& image);
+/// workingImage(image) area-averaged to `size` (within the image's), as
+/// cv::resize with INTER_AREA does (equal to float rounding), in one pass
+/// from the image's own depth.
+cv::Mat workingImage(const cv::Mat& image, cv::Size size);
 
 /// The edge tensor (t11, t12, t22) as CV_32FC3: Di Zenzo's of the channels
 /// (Paper), or of their photometric quasi-invariant derivatives with the
