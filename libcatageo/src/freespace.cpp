@@ -268,6 +268,27 @@ struct Layout {
 
 }  // namespace
 
+// The median filter's size at a resolution of `scale` working pixels per
+// full-resolution pixel (odd; 1 = none).
+int medianAt(const FreeSpaceOptions& o, double scale) {
+  return o.median_size > 1 ? std::max(1, 2 * static_cast<int>(std::lround(0.5 * (o.median_size * scale - 1))) + 1) : 1;
+}
+
+// Where a level's image cues are computed: the mirror's bounding box and a
+// margin beyond the filters' reach (median, gradient, integration blur;
+// the likelihood's blur), so that every pixel of the mirror gets the value
+// it would get from the whole image; outside, nothing reads them.
+cv::Rect cueBox(const cv::Mat& domain, const FreeSpaceOptions& o, double scale, double likelihood_sigma) {
+  const cv::Rect all(cv::Point(0, 0), domain.size()), box = cv::boundingRect(domain);
+  if (box.empty()) return all;
+  const StructureTensorOptions& t = o.colour.tensor;
+  const int tensor = medianAt(o, scale) / 2 + std::max(1, static_cast<int>(std::ceil(3.0 * t.gradient_sigma))) +
+                     static_cast<int>(std::ceil(4.0 * t.integration_sigma)) + 1;
+  const int likelihood = static_cast<int>(std::ceil(4.0 * likelihood_sigma)) + 1;
+  const int m = std::max(tensor, likelihood) + 2;
+  return cv::Rect(box.x - m, box.y - m, box.width + 2 * m, box.height + 2 * m) & all;
+}
+
 // One resolution the fronts run at: its camera, what derives from it, and
 // a solver whose buffers live from frame to frame.
 struct Level {
@@ -277,10 +298,11 @@ struct Level {
   Layout layout;
   std::unique_ptr<GridFastMarching> solver;
   std::unique_ptr<GridMetric> sphere;  // the hybrid metric's camera part
+  cv::Rect cues;  // where its image cues are computed (cueBox)
 
-  Level(const UnifiedCamera& full, const FreeSpaceOptions& o, cv::Size s)
+  Level(const UnifiedCamera& full, const FreeSpaceOptions& o, cv::Size s, double likelihood_sigma)
       : size(s), scale(static_cast<double>(s.width) / full.imageSize().width), camera(scaledCamera(full, s)),
-        layout(camera, o, scale) {}
+        layout(camera, o, scale), cues(cueBox(layout.domain, o, scale, likelihood_sigma)) {}
 
   void marchInto(const cv::Mat& metric, const cv::Mat& region) {
     if (!solver)
@@ -303,7 +325,8 @@ struct FreeSpaceExtractor::Impl {
   std::unique_ptr<Level> probe;  // the first pass's, when coarser
   detail::FloorModel model;
 
-  Impl(const UnifiedCamera& c, const FreeSpaceOptions& o, cv::Size ws) : camera(c), options(o), full(c, o, 1.0), work(c, o, ws) {}
+  Impl(const UnifiedCamera& c, const FreeSpaceOptions& o, cv::Size ws)
+      : camera(c), options(o), full(c, o, 1.0), work(c, o, ws, o.appearance_scale) {}
 };
 
 namespace {
@@ -360,7 +383,7 @@ FreeSpaceExtractor::FreeSpaceExtractor(const UnifiedCamera& camera, const FreeSp
   const cv::Size ps(static_cast<int>(std::lround(ws.width * o.first_pass_scale)),
                     static_cast<int>(std::lround(ws.height * o.first_pass_scale)));
   if (d.appearance > 0.0 && ps.width < ws.width && ps.width >= 8 && ps.height >= 8) {
-    auto probe = std::make_unique<Level>(camera, o, ps);
+    auto probe = std::make_unique<Level>(camera, o, ps, o.appearance_scale * o.first_pass_scale);
     if (!probe->layout.seeds.empty() && (!d.competing || probe->layout.above > 0)) d.probe = std::move(probe);
   }
 }
@@ -404,26 +427,28 @@ FreeSpace FreeSpaceExtractor::extract(cv::InputArray imageIn) {
   auto cuesOf = [&](const Level& lv, cv::Mat img, Cues& c) {
     c.img = img;
     c.lambda = static_cast<float>(d.appearance / lv.scale);
-    cv::Mat smooth = img;
-    const int median =
-        o.median_size > 1 ? std::max(1, 2 * static_cast<int>(std::lround(0.5 * (o.median_size * lv.scale - 1))) + 1) : 1;
+    // The cues of the mirror's box only (cueBox): the same values there.
+    const cv::Mat boxed = img(lv.cues);
+    cv::Mat smooth = boxed;
+    const int median = medianAt(o, lv.scale);
     if (median > 1) {
       if (median <= 5) {
-        cv::medianBlur(img, smooth, median);
+        cv::medianBlur(boxed, smooth, median);
       } else {  // OpenCV's large medians need 8 bits
         cv::Mat u8;
-        img.convertTo(u8, CV_8U, 255.0);
+        boxed.convertTo(u8, CV_8U, 255.0);
         cv::medianBlur(u8, u8, median);
         u8.convertTo(smooth, CV_32F, 1.0 / 255.0);
       }
     }
     cv::Mat tensor;
     if (o.hybrid_lambda > 0.0)
-      structureTensor(img, o.colour.tensor).convertTo(tensor, CV_32FC3, o.hybrid_lambda);
+      structureTensor(boxed, o.colour.tensor).convertTo(tensor, CV_32FC3, o.hybrid_lambda);
     else
       tensor = detail::edgeTensor(smooth, o.colour_metric, o.intensity_weight, o.colour.tensor);
-    // Shared by every front's metric at this level.
-    c.edges = detail::principalEdges(tensor);
+    // Shared by every front's metric at this level; no edge outside the box.
+    c.edges = cv::Mat::zeros(img.size(), CV_32FC4);
+    detail::principalEdges(tensor).copyTo(c.edges(lv.cues));
   };
   Cues wc;
   {
@@ -513,7 +538,10 @@ FreeSpace FreeSpaceExtractor::extract(cv::InputArray imageIn) {
     }
   };
   auto appearanceCosts = [&](const Level& lv, Cues& c) {
-    c.likelihood = d.model.likelihood(c.img, lv.layout.domain, o.appearance_scale * lv.scale / d.work.scale);
+    c.likelihood = cv::Mat::zeros(c.img.size(), CV_32F);  // 0 outside the mirror, as the model gives
+    d.model
+        .likelihood(c.img(lv.cues), lv.layout.domain(lv.cues), o.appearance_scale * lv.scale / d.work.scale)
+        .copyTo(c.likelihood(lv.cues));
     // Edges between two floor-like sides cost texture_damping of an edge.
     cv::Mat lmin;
     cv::erode(c.likelihood, lmin, disc(2));
