@@ -101,18 +101,22 @@ void areaResize(const cv::Mat& src, int cn, double unit, cv::Mat& dst) {
   }
 }
 
+// What a pixel value of 1.0 is in the image's depth.
+double unitOf(const cv::Mat& image) {
+  switch (image.depth()) {
+    case CV_8U: return 1.0 / 255.0;
+    case CV_16U: return 1.0 / 65535.0;
+    case CV_32F:
+    case CV_64F: return 1.0;
+    default: throw InvalidArgument("free space: the image depth must be 8U, 16U, 32F or 64F");
+  }
+}
+
 }  // namespace
 
 cv::Mat workingImage(const cv::Mat& image) {
   if (image.empty()) throw InvalidArgument("free space: the image is empty");
-  double scale = 1.0;
-  switch (image.depth()) {
-    case CV_8U: scale = 1.0 / 255.0; break;
-    case CV_16U: scale = 1.0 / 65535.0; break;
-    case CV_32F:
-    case CV_64F: break;
-    default: throw InvalidArgument("free space: the image depth must be 8U, 16U, 32F or 64F");
-  }
+  const double scale = unitOf(image);
   cv::Mat src = image;
   if (image.channels() == 4) {  // BGRA: the alpha channel is no colour
     std::vector<cv::Mat> ch;
@@ -137,15 +141,8 @@ cv::Mat workingImage(const cv::Mat& image, cv::Size size) {
   if (image.channels() < 1 || image.channels() > 4) throw InvalidArgument("free space: 1 to 4 channels expected");
   // BGRA: the alpha channel is no colour; two channels: grey and alpha.
   const int cn = image.channels() == 4 ? 3 : image.channels() == 2 ? 1 : image.channels();
+  const double unit = unitOf(image);
   cv::Mat out(size, CV_MAKETYPE(CV_32F, cn));
-  double unit = 1.0;
-  switch (image.depth()) {
-    case CV_8U: unit = 1.0 / 255.0; break;
-    case CV_16U: unit = 1.0 / 65535.0; break;
-    case CV_32F:
-    case CV_64F: break;
-    default: throw InvalidArgument("free space: the image depth must be 8U, 16U, 32F or 64F");
-  }
   areaResize(image, cn, unit, out);
   return out;
 }
