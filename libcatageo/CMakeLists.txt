@@ -2,6 +2,7 @@
 add_library(catageo SHARED
   src/error.cpp
   src/camera.cpp
+  src/footprint.cpp
   src/calibration.cpp
   src/mirror_fit.cpp
   src/metric.cpp

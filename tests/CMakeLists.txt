@@ -20,6 +20,7 @@ add_executable(catageo_tests
   test_nearest.cpp
   ${PROJECT_SOURCE_DIR}/libcatageo/src/decode_guard.cpp  # internal: tested from its source
   ${PROJECT_SOURCE_DIR}/libcatageo/src/freespace_cues.cpp  # internal: tested from its source
+  ${PROJECT_SOURCE_DIR}/libcatageo/src/footprint.cpp  # internal: tested from its source
 )
 find_package(nlohmann_json 3 REQUIRED)  # the scenes' JSON
 target_link_libraries(catageo_tests PRIVATE catageo::catageo opencv_ccalib opencv_calib3d

@@ -3,6 +3,7 @@
 // Occupancy grids against analytic scenes (a disc of free floor of known
 // radius), against the ray-traced labels of the bundled samples and the
 // floor geometry in their JSON, and the map_server files byte for byte.
+#include "footprint.hpp"
 #include "test_cameras.hpp"
 
 #include <catageo/calibration.hpp>
@@ -13,6 +14,7 @@
 #include <gtest/gtest.h>
 #include <nlohmann/json.hpp>
 #include <opencv2/imgcodecs.hpp>
+#include <opencv2/imgproc.hpp>
 
 #include <filesystem>
 #include <fstream>
@@ -558,4 +560,32 @@ TEST(Occupancy, BadInputIsRefused) {
   EXPECT_THROW(occupancyGrid(mask, cam, no_height), InvalidArgument);
   OccupancyGrid empty;
   EXPECT_THROW(occupancyPgm(empty), InvalidArgument);
+}
+
+TEST(Occupancy, TheFootprintJoinsTheFreeSpaceAsAClosingOfTheWholeImageWould) {
+  // The join made near the footprint only, against its definition on the
+  // whole image: free | footprint, with the closing (disc of radius 3) of
+  // that union kept within 6 px of the footprint. Random speckled free
+  // space around footprints in the middle, at an edge and in a corner.
+  auto reference = [](const cv::Mat& free, const cv::Mat& footprint) {
+    cv::Mat region = free | footprint;
+    const cv::Mat disc = cv::getStructuringElement(cv::MORPH_ELLIPSE, {7, 7});
+    cv::Mat closed, near;
+    cv::morphologyEx(region, closed, cv::MORPH_CLOSE, disc, {-1, -1}, 1, cv::BORDER_CONSTANT, 0);
+    cv::dilate(footprint, near, disc, {-1, -1}, 2, cv::BORDER_CONSTANT, 0);
+    return cv::Mat(region | (closed & near));
+  };
+  cv::RNG rng(17);
+  for (const cv::Point c : {cv::Point(200, 150), cv::Point(3, 140), cv::Point(396, 296), cv::Point(60, 2)}) {
+    cv::Mat noise(300, 400, CV_8U), free;
+    rng.fill(noise, cv::RNG::UNIFORM, 0, 256);
+    free = noise > 150;  // speckle: many gaps of every width
+    cv::Mat footprint = cv::Mat::zeros(free.size(), CV_8U);
+    cv::ellipse(footprint, c, {25, 14}, 30.0, 0.0, 360.0, cv::Scalar(255), -1);
+    const cv::Mat got = catageo::detail::joinFootprint(free, footprint), want = reference(free, footprint);
+    EXPECT_EQ(cv::norm(got, want, cv::NORM_INF), 0.0) << "footprint at " << c;
+    EXPECT_GT(cv::countNonZero(got), cv::countNonZero(free | footprint)) << "nothing closed at " << c;
+  }
+  const cv::Mat free = cv::Mat::ones(50, 60, CV_8U) * 255, none = cv::Mat::zeros(50, 60, CV_8U);
+  EXPECT_EQ(cv::norm(catageo::detail::joinFootprint(free, none), free, cv::NORM_INF), 0.0);
 }

@@ -4,7 +4,6 @@
 #include <catageo/io.hpp>
 
 #include "arrays.hpp"
-#include "footprint.hpp"
 #include "limits.hpp"
 #include "text.hpp"
 
@@ -410,22 +409,6 @@ cv::Mat UnifiedCamera::robotFootprint() const {
   });
   return masks_->robot.clone();
 }
-
-namespace detail {
-
-cv::Mat joinFootprint(const cv::Mat& free, const cv::Mat& footprint) {
-  cv::Mat region = free | footprint;
-  if (cv::countNonZero(footprint) == 0) return region;
-  // Closing with a disc of radius 3 fills gaps up to 6 px wide; only within
-  // 6 px of the footprint is the closed region kept.
-  const cv::Mat disc = cv::getStructuringElement(cv::MORPH_ELLIPSE, {7, 7});
-  cv::Mat closed, near;
-  cv::morphologyEx(region, closed, cv::MORPH_CLOSE, disc, {-1, -1}, 1, cv::BORDER_CONSTANT, 0);
-  cv::dilate(footprint, near, disc, {-1, -1}, 2, cv::BORDER_CONSTANT, 0);
-  return region | (closed & near);
-}
-
-}  // namespace detail
 
 FloorPlane FloorPlane::of(const UnifiedCamera& camera, double max_radius) {
   const double h = camera.parameters().floor_height;
