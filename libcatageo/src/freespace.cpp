@@ -266,8 +266,6 @@ struct Layout {
   }
 };
 
-}  // namespace
-
 // The median filter's size at a resolution of `scale` working pixels per
 // full-resolution pixel (odd; 1 = none).
 int medianAt(const FreeSpaceOptions& o, double scale) {
@@ -288,6 +286,8 @@ cv::Rect cueBox(const cv::Mat& domain, const FreeSpaceOptions& o, double scale, 
   const int m = std::max(tensor, likelihood) + 2;
   return cv::Rect(box.x - m, box.y - m, box.width + 2 * m, box.height + 2 * m) & all;
 }
+
+}  // namespace
 
 // One resolution the fronts run at: its camera, what derives from it, and
 // a solver whose buffers live from frame to frame.
@@ -723,14 +723,14 @@ FreeSpace FreeSpaceExtractor::extract(cv::InputArray imageIn) {
     cv::dilate(mask, near, disc(1));
     size_t total = 0, decisive = 0;
     for (int y = 0; y < outside.rows; ++y) {
-      const uint8_t* o = outside.ptr<uint8_t>(y);
+      const uint8_t* ring = outside.ptr<uint8_t>(y);
       const uint8_t* in = near.ptr<uint8_t>(y);
       const uint8_t* dom = full_domain.ptr<uint8_t>(y);
       const uint8_t* body = full_body.empty() ? nullptr : full_body.ptr<uint8_t>(y);
       const float* fd = distance.ptr<float>(y);
       const float* nd = non_floor.ptr<float>(y);
       for (int x = 0; x < outside.cols; ++x) {
-        if (!o[x] || in[x] || !dom[x] || (body && body[x])) continue;
+        if (!ring[x] || in[x] || !dom[x] || (body && body[x])) continue;
         ++total;
         decisive += !(fd[x] < beyond) || fd[x] - nd[x] > 0.02f;
       }
