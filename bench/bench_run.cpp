@@ -10,7 +10,11 @@
 //   build/bench/catageo_bench_run [--repetitions N] [--opencv-threads N]
 //
 // One core: OpenCV's own filters run on one thread unless --opencv-threads
-// says otherwise (the targets are for one core).
+// says otherwise (the targets are for one core). Beside the wall
+// clock, the frame's CPU time on its thread and scikit-fmm's on its own:
+// on a shared machine the wall clock also counts the time the process
+// waited for a core. (With more OpenCV threads, the CPU figures leave out
+// the worker threads.)
 #include "scikit_fmm.hpp"
 
 #include <catageo/calibration.hpp>
@@ -19,6 +23,8 @@
 #include <nlohmann/json.hpp>
 #include <opencv2/core/utility.hpp>
 #include <opencv2/imgcodecs.hpp>
+
+#include <time.h>
 
 #include <algorithm>
 #include <cstdio>
@@ -33,6 +39,12 @@ using namespace catageo;
 namespace {
 
 const std::string kScenes = std::string(CATAGEO_SAMPLE_DATA) + "/scenes/";
+
+double threadSeconds() {
+  timespec t{};
+  clock_gettime(CLOCK_THREAD_CPUTIME_ID, &t);
+  return static_cast<double>(t.tv_sec) + 1e-9 * static_cast<double>(t.tv_nsec);
+}
 
 double median(std::vector<double> v) {
   std::sort(v.begin(), v.end());
@@ -64,10 +76,10 @@ int main(int argc, char** argv) {
                                      {"obstacles_indoor_parabolic", ""},
                                      {"obstacles_outdoor_hyperbolic", ""},
                                      {"warehouse_1280_hyperbolic", "tuning/"}};
-  std::printf("| scene | size | free space | mesh | Riemannian FM2 | Euclidean FM2 | frame | vertices |\n");
-  std::printf("|---|---|---|---|---|---|---|---|\n");
-  std::vector<double> frame_800;
-  double frame_1280 = 0.0;
+  std::printf("| scene | size | free space | mesh | Riemannian FM2 | Euclidean FM2 | frame | frame CPU | vertices |\n");
+  std::printf("|---|---|---|---|---|---|---|---|---|\n");
+  std::vector<double> frame_800, cpu_800;
+  double frame_1280 = 0.0, cpu_1280 = 0.0;
   for (const Scene& s : scenes) {
     const std::string base = kScenes + s.folder + s.name;
     std::ifstream in(base + ".json");
@@ -80,10 +92,12 @@ int main(int argc, char** argv) {
     no.riemannian.snap = no.euclidean.snap = true;  // a start or goal just outside a mask is no benchmark failure
     Navigator nav(cam, no);
     nav.process(image, start, goal);  // warm up (first-touch page faults)
-    std::vector<double> fs, mesh, riem, eucl, total;
+    std::vector<double> fs, mesh, riem, eucl, total, cpu;
     size_t vertices = 0;
     for (int r = 0; r < repetitions; ++r) {
+      const double c0 = threadSeconds();
       const NavigationFrame f = nav.process(image, start, goal);
+      cpu.push_back(threadSeconds() - c0);
       fs.push_back(f.seconds.free_space);
       mesh.push_back(f.seconds.mesh);
       riem.push_back(f.seconds.riemannian);
@@ -91,24 +105,31 @@ int main(int argc, char** argv) {
       total.push_back(f.seconds.total);
       vertices = f.space->mesh().vertexCount();
     }
-    const double t = median(total);
-    if (cam.imageSize() == cv::Size(800, 600)) frame_800.push_back(t);
-    if (cam.imageSize().width == 1280) frame_1280 = t;
-    std::printf("| %s | %dx%d | %.1f ms | %.1f ms | %.1f ms | %.1f ms | **%.1f ms** | %zu |\n", s.name.c_str(),
+    const double t = median(total), c = median(cpu);
+    if (cam.imageSize() == cv::Size(800, 600)) {
+      frame_800.push_back(t);
+      cpu_800.push_back(c);
+    }
+    if (cam.imageSize().width == 1280) frame_1280 = t, cpu_1280 = c;
+    std::printf("| %s | %dx%d | %.1f ms | %.1f ms | %.1f ms | %.1f ms | **%.1f ms** | %.1f ms | %zu |\n", s.name.c_str(),
                 cam.imageSize().width, cam.imageSize().height, 1e3 * median(fs), 1e3 * median(mesh),
-                1e3 * median(riem), 1e3 * median(eucl), 1e3 * t, vertices);
+                1e3 * median(riem), 1e3 * median(eucl), 1e3 * t, 1e3 * c, vertices);
   }
-  const double ms800 = 1e3 * median(frame_800);
+  const double ms800 = 1e3 * median(frame_800), cpu800 = 1e3 * median(cpu_800);
   std::printf("\nOpenCV threads: %d\n", cv::getNumThreads());
   std::printf("whole method per 800x600 frame (median of the scenes' medians, %d repetitions): %.1f ms "
               "(target 33 ms); 1280x1024: %.1f ms (target 90 ms)\n",
               repetitions, ms800, 1e3 * frame_1280);
-  const double skfmm = bench::scikitFmmMilliseconds();
-  if (std::isnan(skfmm))
+  std::printf("CPU time of the frame's thread: %.1f ms per 800x600 frame, %.1f ms at 1280x1024\n", cpu800,
+              1e3 * cpu_1280);
+  const bench::ReferenceTime skfmm = bench::scikitFmm();
+  if (std::isnan(skfmm.wall_ms)) {
     std::printf("scikit-fmm reference: not installed (pip install scikit-fmm numpy)\n");
-  else
+  } else {
     std::printf("scikit-fmm reference: isotropic first-order solve on 800x600: %.1f ms (median of 5); "
                 "ratio frame / scikit-fmm = %.2f (target <= 0.33)\n",
-                skfmm, ms800 / skfmm);
+                skfmm.wall_ms, ms800 / skfmm.wall_ms);
+    std::printf("in CPU time: scikit-fmm %.1f ms, ratio %.2f\n", skfmm.cpu_ms, cpu800 / skfmm.cpu_ms);
+  }
   return 0;
 }

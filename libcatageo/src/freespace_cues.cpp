@@ -53,7 +53,7 @@ std::vector<AreaTap> areaTaps(int ssize, int dsize) {
   std::vector<AreaTap> taps;
   for (int d = 0; d < dsize; ++d) {
     const double f1 = d * scale, f2 = f1 + scale, cell = std::min(scale, ssize - f1);
-    int s2 = std::min(static_cast<int>(std::floor(f2)), ssize - 1);
+    const int s2 = std::min(static_cast<int>(std::floor(f2)), ssize - 1);
     const int s1 = std::min(static_cast<int>(std::ceil(f1)), s2);
     if (s1 - f1 > 1e-3) taps.push_back({d, s1 - 1, static_cast<float>((s1 - f1) / cell)});
     for (int s = s1; s < s2; ++s) taps.push_back({d, s, static_cast<float>(1.0 / cell)});
