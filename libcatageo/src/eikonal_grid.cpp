@@ -137,13 +137,15 @@ struct GridMetricData {
   }
 
   // Obtuse triangles and the pixels their splits reach: derived from the
-  // metric alone, once.
-  void deriveStencils() {
+  // metric alone, once. A caller that found every triangle acute says so
+  // (`acute`) and the pixels are not looked at again.
+  void deriveStencils(bool acute = false) {
     obtuse.assign(padded(), 0);
     has_far.assign(padded(), 0);
     far.clear();
     defined_count = obtuse_count = unsplit_count = 0;
-    for (int y = 0; y < height; ++y)
+    if (acute) defined_count = static_cast<size_t>(std::count(defined.begin(), defined.end(), uint8_t(1)));
+    for (int y = 0; y < height && !acute; ++y)
       for (int x = 0; x < width; ++x) {
         const int i = index(x, y);
         if (!defined[i]) continue;
@@ -314,7 +316,6 @@ void fillFromSamples(GridMetricData& d, cv::InputArray tensorsIn, cv::InputArray
   if (d.width != t.cols || d.height != t.rows || d.g.size() != 3 * d.padded()) d.allocate(t.size());
   d.field.reset();
   bool any_obtuse = false;
-  size_t defined = 0;
   for (int y = 0; y < t.rows; ++y) {
     const uint8_t* dom = domain.empty() ? nullptr : domain.ptr<uint8_t>(y);
     const float* tf = t.depth() == CV_32F ? t.ptr<float>(y) : nullptr;
@@ -335,21 +336,10 @@ void fillFromSamples(GridMetricData& d, cv::InputArray tensorsIn, cv::InputArray
       // float rounding may break positive definiteness of a near-singular G
       d.defined[i] = isSpd(g[0], g[1], g[2]) ? 1 : 0;
       if (!d.defined[i]) continue;
-      ++defined;
       for (int k = 0; k < 4; ++k) any_obtuse = any_obtuse || detail::obtuseAt(g, k);
     }
   }
-  if (any_obtuse) {
-    d.deriveStencils();
-    return;
-  }
-  // All acute (a bounded-anisotropy metric): no splits to derive.
-  d.obtuse.assign(d.padded(), 0);
-  d.has_far.assign(d.padded(), 0);
-  d.far.clear();
-  d.far_row.assign(d.height + 3, 0);
-  d.defined_count = defined;
-  d.obtuse_count = d.unsplit_count = 0;
+  d.deriveStencils(!any_obtuse);  // all acute (a bounded-anisotropy metric): no splits to derive
 }
 
 }  // namespace

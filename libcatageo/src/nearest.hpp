@@ -156,17 +156,23 @@ class NearestPoints {
       if (lo[k] > hi[k]) return;
     }
     const double r2 = reach * reach;
-    std::array<int, D> i = lo;
-    for (;;) {
-      const size_t cell = cellIndex(i);
+    forEachCell(lo, hi, [&](size_t cell) {
       for (size_t j = offset_[cell]; j < offset_[cell + 1]; ++j)
         if (squared(points_[order_[j]], q) <= r2) out.push_back(order_[j]);
-      int k = 0;
-      for (; k < D; ++k) {
-        if (++i[k] <= hi[k]) break;
-        i[k] = lo[k];
+    });
+  }
+  // Calls f(cell) for the cells of the box lo..hi (inclusive, within the grid).
+  template <class F>
+  void forEachCell(const std::array<int, D>& lo, const std::array<int, D>& hi, F&& f) const {
+    std::array<int, D> i = lo;
+    for (;;) {
+      f(cellIndex(i));
+      int j = 0;
+      for (; j < D; ++j) {
+        if (++i[j] <= hi[j]) break;
+        i[j] = lo[j];
       }
-      if (k == D) break;
+      if (j == D) break;
     }
   }
 
@@ -208,16 +214,7 @@ class NearestPoints {
           empty = empty || lo[j] > hi[j] || lo[j] < 0 || hi[j] >= dims_[j];
         }
         if (empty) continue;
-        std::array<int, D> i = lo;
-        for (;;) {
-          f(cellIndex(i));
-          int j = 0;
-          for (; j < D; ++j) {
-            if (++i[j] <= hi[j]) break;
-            i[j] = lo[j];
-          }
-          if (j == D) break;
-        }
+        forEachCell(lo, hi, f);
       }
   }
 

@@ -136,13 +136,13 @@ struct FreeSpaceMesh::Impl {
     const PerMetric& p = of(m);
     std::array<double, 3> a;
     if (!ambient(m, u, a)) return kNaN;
-    if (m == PathMetric::Sphere) {
-      if (p.rays.empty()) return kNaN;
-      const double chord = std::sqrt(p.rays.nearestSquared(a));
-      return 2.0 * std::asin(std::min(1.0, 0.5 * chord));
-    }
-    if (p.plane.empty()) return kNaN;
-    return std::sqrt(p.plane.nearestSquared({a[0], a[1]}));
+    if (m == PathMetric::Sphere) return p.rays.empty() ? kNaN : fromSquared(m, p.rays.nearestSquared(a));
+    return p.plane.empty() ? kNaN : fromSquared(m, p.plane.nearestSquared({a[0], a[1]}));
+  }
+  // The clearance from the squared ambient distance: on the sphere the
+  // chord's angle, elsewhere the distance itself.
+  static double fromSquared(PathMetric m, double squared) {
+    return m == PathMetric::Sphere ? 2.0 * std::asin(std::min(1.0, 0.5 * std::sqrt(squared))) : std::sqrt(squared);
   }
   // exactClearance at each of `points`, the same values; consecutive
   // points near each other (a path) share their candidate boundary samples.
@@ -165,12 +165,11 @@ struct FreeSpaceMesh::Impl {
     if (m == PathMetric::Sphere) {
       if (p.rays.empty()) return out;
       p.rays.nearestSquaredAlong(rays, squared);
-      for (size_t k = 0; k < at.size(); ++k) out[at[k]] = 2.0 * std::asin(std::min(1.0, 0.5 * std::sqrt(squared[k])));
     } else {
       if (p.plane.empty()) return out;
       p.plane.nearestSquaredAlong(plane, squared);
-      for (size_t k = 0; k < at.size(); ++k) out[at[k]] = std::sqrt(squared[k]);
     }
+    for (size_t k = 0; k < at.size(); ++k) out[at[k]] = fromSquared(m, squared[k]);
     return out;
   }
 };

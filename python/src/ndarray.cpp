@@ -155,8 +155,9 @@ PointsArg pointsArg(py::handle obj, const std::string& name, int dim) {
   return {a, cv::Mat(n, dim, CV_64F, const_cast<double*>(a.data())), single};
 }
 
-std::vector<cv::Point2d> points2d(py::handle obj, const std::string& name) {
-  const PointsArg p = pointsArg(obj, name, 2);
+std::vector<cv::Point2d> points2d(py::handle obj, const std::string& name) { return points2d(pointsArg(obj, name, 2)); }
+
+std::vector<cv::Point2d> points2d(const PointsArg& p) {
   std::vector<cv::Point2d> out(static_cast<size_t>(p.mat.rows));
   for (int i = 0; i < p.mat.rows; ++i) out[i] = {p.mat.at<double>(i, 0), p.mat.at<double>(i, 1)};
   return out;

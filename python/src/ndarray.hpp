@@ -86,6 +86,8 @@ PointsArg pointsArg(py::handle obj, const std::string& name, int dim);
 
 /// (N, 2) points (or one point) as a vector.
 std::vector<cv::Point2d> points2d(py::handle obj, const std::string& name);
+/// The same, from points already read (an (N, 2) pointsArg).
+std::vector<cv::Point2d> points2d(const PointsArg& p);
 
 /// One value per vertex: a 1-D float array of length n.
 std::vector<double> vertexValues(py::handle obj, const std::string& name, size_t n);

@@ -265,8 +265,7 @@ void bindPlanning(py::module_& m) {
             const PathMetric pm = metricArg(metric);
             // One clearanceAlong() call: the points of a path share their search.
             const PointsArg a = pointsArg(p, "p", 2);
-            std::vector<cv::Point2d> points(static_cast<size_t>(a.mat.rows));
-            for (int i = 0; i < a.mat.rows; ++i) points[i] = {a.mat.at<double>(i, 0), a.mat.at<double>(i, 1)};
+            const std::vector<cv::Point2d> points = points2d(a);
             std::vector<double> c = released([&] { return f.clearanceAlong(points, pm); });
             py::array_t<double> out(static_cast<py::ssize_t>(c.size()));
             std::copy(c.begin(), c.end(), out.mutable_data());
