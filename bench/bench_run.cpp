@@ -24,6 +24,7 @@
 #include <opencv2/core/utility.hpp>
 #include <opencv2/imgcodecs.hpp>
 
+#include <sys/resource.h>
 #include <time.h>
 
 #include <algorithm>
@@ -44,6 +45,14 @@ double threadSeconds() {
   timespec t{};
   clock_gettime(CLOCK_THREAD_CPUTIME_ID, &t);
   return static_cast<double>(t.tv_sec) + 1e-9 * static_cast<double>(t.tv_nsec);
+}
+
+// Minor page faults of this thread so far: memory a frame maps afresh
+// (and the kernel zeroes) instead of reusing.
+double threadPageFaults() {
+  rusage u{};
+  getrusage(RUSAGE_THREAD, &u);
+  return static_cast<double>(u.ru_minflt);
 }
 
 double median(std::vector<double> v) {
@@ -76,8 +85,8 @@ int main(int argc, char** argv) {
                                      {"obstacles_indoor_parabolic", ""},
                                      {"obstacles_outdoor_hyperbolic", ""},
                                      {"warehouse_1280_hyperbolic", "tuning/"}};
-  std::printf("| scene | size | free space | mesh | Riemannian FM2 | Euclidean FM2 | frame | frame CPU | vertices |\n");
-  std::printf("|---|---|---|---|---|---|---|---|---|\n");
+  std::printf("| scene | size | free space | mesh | Riemannian FM2 | Euclidean FM2 | frame | frame CPU | page faults | vertices |\n");
+  std::printf("|---|---|---|---|---|---|---|---|---|---|\n");
   std::vector<double> frame_800, cpu_800;
   double frame_1280 = 0.0, cpu_1280 = 0.0;
   for (const Scene& s : scenes) {
@@ -92,12 +101,13 @@ int main(int argc, char** argv) {
     no.riemannian.snap = no.euclidean.snap = true;  // a start or goal just outside a mask is no benchmark failure
     Navigator nav(cam, no);
     nav.process(image, start, goal);  // warm up (first-touch page faults)
-    std::vector<double> fs, mesh, riem, eucl, total, cpu;
+    std::vector<double> fs, mesh, riem, eucl, total, cpu, faults;
     size_t vertices = 0;
     for (int r = 0; r < repetitions; ++r) {
-      const double c0 = threadSeconds();
+      const double c0 = threadSeconds(), f0 = threadPageFaults();
       const NavigationFrame f = nav.process(image, start, goal);
       cpu.push_back(threadSeconds() - c0);
+      faults.push_back(threadPageFaults() - f0);
       fs.push_back(f.seconds.free_space);
       mesh.push_back(f.seconds.mesh);
       riem.push_back(f.seconds.riemannian);
@@ -111,9 +121,9 @@ int main(int argc, char** argv) {
       cpu_800.push_back(c);
     }
     if (cam.imageSize().width == 1280) frame_1280 = t, cpu_1280 = c;
-    std::printf("| %s | %dx%d | %.1f ms | %.1f ms | %.1f ms | %.1f ms | **%.1f ms** | %.1f ms | %zu |\n", s.name.c_str(),
-                cam.imageSize().width, cam.imageSize().height, 1e3 * median(fs), 1e3 * median(mesh),
-                1e3 * median(riem), 1e3 * median(eucl), 1e3 * t, 1e3 * c, vertices);
+    std::printf("| %s | %dx%d | %.1f ms | %.1f ms | %.1f ms | %.1f ms | **%.1f ms** | %.1f ms | %.0f | %zu |\n",
+                s.name.c_str(), cam.imageSize().width, cam.imageSize().height, 1e3 * median(fs), 1e3 * median(mesh),
+                1e3 * median(riem), 1e3 * median(eucl), 1e3 * t, 1e3 * c, median(faults), vertices);
   }
   const double ms800 = 1e3 * median(frame_800), cpu800 = 1e3 * median(cpu_800);
   std::printf("\nOpenCV threads: %d\n", cv::getNumThreads());
