@@ -7,6 +7,8 @@
 //
 //   build/bench/catageo_freespace_tables [--set tuning|evaluation|all] [--method paper|default|both]
 //                                        [--first-pass-scale S]   (the default's; 1 = one resolution)
+//                                        [--option NAME=VALUE]... (the default's FreeSpaceOptions, to tune on
+//                                                                  the tuning set: competing_limit, ...)
 #include <catageo/calibration.hpp>
 #include <catageo/freespace.hpp>
 
@@ -15,6 +17,7 @@
 
 #include <algorithm>
 #include <cstdio>
+#include <cstdlib>
 #include <fstream>
 #include <iostream>
 #include <map>
@@ -50,6 +53,32 @@ Score score(const UnifiedCamera& cam, const cv::Mat& image, const cv::Mat& label
   return s;
 }
 
+// NAME=VALUE of one numeric FreeSpaceOptions field.
+void setOption(FreeSpaceOptions& o, const std::string& assignment) {
+  const std::map<std::string, double*> reals = {
+      {"intensity_weight", &o.intensity_weight},       {"appearance_weight", &o.appearance_weight},
+      {"appearance_scale", &o.appearance_scale},       {"texture_damping", &o.texture_damping},
+      {"non_floor_likelihood", &o.non_floor_likelihood}, {"non_floor_appearance", &o.non_floor_appearance},
+      {"competing_limit", &o.competing_limit},         {"working_scale", &o.working_scale},
+      {"first_pass_scale", &o.first_pass_scale},       {"max_distance", &o.max_distance}};
+  const std::map<std::string, int*> ints = {{"median_size", &o.median_size}, {"margin", &o.margin},
+                                            {"morphology_radius", &o.morphology_radius}};
+  const size_t eq = assignment.find('=');
+  const std::string name = assignment.substr(0, eq);
+  const std::string value = eq == std::string::npos ? "" : assignment.substr(eq + 1);
+  if (const auto r = reals.find(name); r != reals.end() && !value.empty()) {
+    *r->second = std::stod(value);
+  } else if (const auto n = ints.find(name); n != ints.end() && !value.empty()) {
+    *n->second = std::stoi(value);
+  } else {
+    std::cerr << "--option: expected NAME=VALUE with NAME one of";
+    for (const auto& [k, v] : reals) std::cerr << " " << k;
+    for (const auto& [k, v] : ints) std::cerr << " " << k;
+    std::cerr << "\n";
+    std::exit(2);
+  }
+}
+
 }  // namespace
 
 int main(int argc, char** argv) {
@@ -60,6 +89,7 @@ int main(int argc, char** argv) {
     if (a == "--set") set = argv[i + 1];
     else if (a == "--method") method = argv[i + 1];
     else if (a == "--first-pass-scale") defaults.first_pass_scale = std::atof(argv[i + 1]);
+    else if (a == "--option") setOption(defaults, argv[i + 1]);
   }
   std::ifstream in(kScenes + "sets.json");
   const nlohmann::json sets = nlohmann::json::parse(in);
