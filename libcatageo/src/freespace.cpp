@@ -11,6 +11,7 @@
 #include <algorithm>
 #include <chrono>
 #include <cmath>
+#include <limits>
 #include <sstream>
 
 namespace catageo {
@@ -313,6 +314,14 @@ struct Level {
   }
 };
 
+// What a level's fronts read in one frame: its image, its edges, the
+// floor's likelihood and the costs made of it.
+struct Cues {
+  cv::Mat img, tensor, edges, likelihood, lmin, floor_cost, edge_weight;
+  float lambda = 0.0f;  // costs per pixel are per full-resolution pixel
+  std::vector<uint8_t> keep;  // the seeds used
+};
+
 struct FreeSpaceExtractor::Impl {
   UnifiedCamera camera;
   FreeSpaceOptions options;
@@ -321,9 +330,20 @@ struct FreeSpaceExtractor::Impl {
   double anisotropy = 0.0;
   Layout full;
   cv::Rect post;                 // where the full-resolution mask is made (see extract)
+  cv::Rect likelihood_box;       // the working cues' box at full resolution: the likelihood is 0 past it
   Level work;                    // the working resolution
   std::unique_ptr<Level> probe;  // the first pass's, when coarser
   detail::FloorModel model;
+  // Buffers kept from frame to frame: a fresh one is mapped and zeroed by
+  // the kernel page by page (1,000-3,500 page faults per 800x600 frame,
+  // a tenth of its time). The full-resolution maps handed out in a
+  // FreeSpace are reused only once the caller has let them go.
+  struct Reused {
+    cv::Mat distance, non_floor, likelihood, mask;  // handed out
+    cv::Mat roi_mask, labels, holes, inner, outside, near, contours;
+    Cues work, probe;  // each level's
+    cv::Mat metric, non_floor_cost, probe_distance, probe_non_floor, work_distance, work_non_floor;
+  } reused;
 
   Impl(const UnifiedCamera& c, const FreeSpaceOptions& o, cv::Size ws)
       : camera(c), options(o), full(c, o, 1.0), work(c, o, ws, o.appearance_scale) {}
@@ -380,6 +400,15 @@ FreeSpaceExtractor::FreeSpaceExtractor(const UnifiedCamera& camera, const FreeSp
   // The first pass only teaches the floor model how the floor looks
   // farther out: a coarser one does, while its seed ring keeps a pixel.
   const cv::Size ws = d.work.size;
+  // Full-resolution pixels whose bilinear samples reach the working cues'
+  // box (a working pixel's neighbours, and a pixel more for rounding).
+  const cv::Rect& wb = d.work.cues;
+  const double kx = static_cast<double>(camera.imageSize().width) / ws.width,
+               ky = static_cast<double>(camera.imageSize().height) / ws.height;
+  const cv::Point lo(static_cast<int>(std::floor((wb.x - 1) * kx)) - 2, static_cast<int>(std::floor((wb.y - 1) * ky)) - 2);
+  const cv::Point hi(static_cast<int>(std::ceil((wb.x + wb.width + 1) * kx)) + 2,
+                     static_cast<int>(std::ceil((wb.y + wb.height + 1) * ky)) + 2);
+  d.likelihood_box = cv::Rect(lo, hi) & cv::Rect(cv::Point(0, 0), camera.imageSize());
   const cv::Size ps(static_cast<int>(std::lround(ws.width * o.first_pass_scale)),
                     static_cast<int>(std::lround(ws.height * o.first_pass_scale)));
   if (d.appearance > 0.0 && ps.width < ws.width && ps.width >= 8 && ps.height >= 8) {
@@ -416,44 +445,40 @@ FreeSpace FreeSpaceExtractor::extract(cv::InputArray imageIn) {
   if (w.seeds.empty())
     throw DataError("calibration", "blind_radius", "the seed ring around the robot's footprint is outside the mirror");
 
-  // What each level's fronts read: its image, its edges (after a median
-  // filter that removes thin lines), the floor's likelihood and the costs
-  // made of it.
-  struct Cues {
-    cv::Mat img, edges, likelihood, floor_cost, edge_weight;
-    float lambda = 0.0f;  // costs per pixel are per full-resolution pixel
-    std::vector<uint8_t> keep;  // the seeds used
-  };
-  auto cuesOf = [&](const Level& lv, cv::Mat img, Cues& c) {
-    c.img = img;
+  // What each level's fronts read (Cues): its image, its edges (after a
+  // median filter that removes thin lines), the floor's likelihood and the
+  // costs made of it.
+  // c.img is the level's image.
+  auto cuesOf = [&](const Level& lv, Cues& c) {
     c.lambda = static_cast<float>(d.appearance / lv.scale);
     // The cues of the mirror's box only (cueBox): the same values there.
-    const cv::Mat boxed = img(lv.cues);
-    cv::Mat smooth = boxed;
+    // The median is written over the level's image in that box, so the
+    // floor model learns and reads the image without its thin lines too.
+    cv::Mat boxed = c.img(lv.cues);
     const int median = medianAt(o, lv.scale);
     if (median > 1) {
       if (median <= 5) {
-        cv::medianBlur(boxed, smooth, median);
+        cv::medianBlur(boxed, boxed, median);  // in place: OpenCV filters a bordered copy
       } else {  // OpenCV's large medians need 8 bits
         cv::Mat u8;
         boxed.convertTo(u8, CV_8U, 255.0);
         cv::medianBlur(u8, u8, median);
-        u8.convertTo(smooth, CV_32F, 1.0 / 255.0);
+        u8.convertTo(boxed, CV_32F, 1.0 / 255.0);
       }
     }
-    cv::Mat tensor;
     if (o.hybrid_lambda > 0.0)
-      structureTensor(boxed, o.colour.tensor).convertTo(tensor, CV_32FC3, o.hybrid_lambda);
+      structureTensor(boxed, o.colour.tensor).convertTo(c.tensor, CV_32FC3, o.hybrid_lambda);
     else
-      tensor = detail::edgeTensor(smooth, o.colour_metric, o.intensity_weight, o.colour.tensor);
+      c.tensor = detail::edgeTensor(boxed, o.colour_metric, o.intensity_weight, o.colour.tensor);
     // Shared by every front's metric at this level; no edge outside the box.
-    c.edges = cv::Mat::zeros(img.size(), CV_32FC4);
-    detail::principalEdges(tensor).copyTo(c.edges(lv.cues));
+    c.edges.create(c.img.size(), CV_32FC4);
+    c.edges.setTo(0.0f);
+    cv::Mat inside = c.edges(lv.cues);
+    detail::principalEdges(c.tensor, inside);
   };
-  Cues wc;
-  {
-    cuesOf(d.work, detail::workingImage(image, d.work.size), wc);
-  }
+  Cues& wc = d.reused.work;
+  detail::workingImage(image, d.work.size, wc.img);
+  cuesOf(d.work, wc);
   wc.keep.assign(w.seeds.size(), 1);
   if (d.appearance > 0.0) d.model.learn(wc.img, w.seeds, w.seed_sector, kSectors, wc.keep);
   for (uint8_t k : wc.keep) (k ? out.seeds_used : out.seeds_dropped) += 1;
@@ -465,7 +490,7 @@ FreeSpace FreeSpaceExtractor::extract(cv::InputArray imageIn) {
           "own body on the ring?) and were not used";
     out.warnings.push_back(os.str());
   }
-  cv::Mat G;  // each front's metric in turn, in one buffer
+  cv::Mat& G = d.reused.metric;  // each front's metric in turn, in one buffer
   const auto hybridSphere = [&](Level& lv) {
     if (o.hybrid_lambda <= 0.0) return;
     if (!lv.sphere) lv.sphere = std::make_unique<GridMetric>(MetricField::sphere(lv.camera), lv.size, lv.layout.domain);
@@ -477,8 +502,10 @@ FreeSpace FreeSpaceExtractor::extract(cv::InputArray imageIn) {
   // edge, and stops at edges, where it meets the floor front.
   auto nonFloorFront = [&](Level& lv, const Cues& c, const cv::Mat& seeds, cv::Mat& distance) {
     cv::Mat cost;  // what looks like floor slows it down
-    if (!c.likelihood.empty() && o.non_floor_appearance > 0.0)
+    if (!c.likelihood.empty() && o.non_floor_appearance > 0.0) {
+      cost = d.reused.non_floor_cost;
       cv::pow(c.likelihood * (static_cast<float>(o.non_floor_appearance) * c.lambda), 2.0, cost);
+    }
     detail::edgeMetric(c.edges, cv::Mat(), cost, o.colour.epsilon, o.colour.scale, d.anisotropy, G);
     hybridSphere(lv);
     lv.marchInto(G, lv.layout.non_floor_region);
@@ -488,7 +515,7 @@ FreeSpace FreeSpaceExtractor::extract(cv::InputArray imageIn) {
     FastMarchingOptions no;
     no.max_distance = std::min(o.max_distance, o.competing_limit);
     lv.solver->solve(no);
-    distance = lv.solver->distance().clone();
+    lv.solver->distance().copyTo(distance);
   };
   // The floor front. The body is passable (the floor goes on beneath the
   // robot): no cost inside it, and no edge where its own outline is. With
@@ -527,7 +554,7 @@ FreeSpace FreeSpaceExtractor::extract(cv::InputArray imageIn) {
     else
       fo.stop_when = [&](double dist) { return finder.add(dist); };
     lv.solver->solve(fo);
-    distance = lv.solver->distance().clone();
+    lv.solver->distance().copyTo(distance);
     if (o.threshold > 0.0) {
       threshold = o.threshold;
     } else if (d.competing) {
@@ -538,20 +565,20 @@ FreeSpace FreeSpaceExtractor::extract(cv::InputArray imageIn) {
     }
   };
   auto appearanceCosts = [&](const Level& lv, Cues& c) {
-    c.likelihood = cv::Mat::zeros(c.img.size(), CV_32F);  // 0 outside the mirror, as the model gives
+    c.likelihood.create(c.img.size(), CV_32F);  // 0 outside the mirror, as the model gives
+    c.likelihood.setTo(0.0f);
     d.model
         .likelihood(c.img(lv.cues), lv.layout.domain(lv.cues), o.appearance_scale * lv.scale / d.work.scale)
         .copyTo(c.likelihood(lv.cues));
     // Edges between two floor-like sides cost texture_damping of an edge.
-    cv::Mat lmin;
-    cv::erode(c.likelihood, lmin, disc(2));
-    c.edge_weight = 1.0f - (1.0f - static_cast<float>(o.texture_damping)) * cv::min(lmin, 1.0f);
+    cv::erode(c.likelihood, c.lmin, disc(2));
+    c.edge_weight = 1.0f - (1.0f - static_cast<float>(o.texture_damping)) * cv::min(c.lmin, 1.0f);
     c.floor_cost = 1.0f - c.likelihood;
     cv::pow(c.floor_cost * c.lambda, 2.0, c.floor_cost);
   };
   if (d.appearance <= 0.0) {  // one pass, on the image's edges alone
-    if (d.competing) nonFloorFront(d.work, wc, w.above_horizon, out.non_floor_distance);
-    floorFront(d.work, wc, out.distance, out.threshold);
+    if (d.competing) nonFloorFront(d.work, wc, w.above_horizon, d.reused.work_non_floor);
+    floorFront(d.work, wc, d.reused.work_distance, out.threshold);
   } else {
     // A first pass, coarser when there is a probe level: the floor it
     // finds, well inside its threshold and won against the non-floor front,
@@ -560,7 +587,8 @@ FreeSpace FreeSpaceExtractor::extract(cv::InputArray imageIn) {
     // also from what clearly does not look like floor (objects standing on
     // the floor, which no wall connects to).
     Level* first_level = &d.work;
-    Cues pc;
+    Cues& pc = d.reused.probe;
+    pc.keep.clear();
     if (d.probe) {
       // A probe seed is used where its sector's working seeds are; with
       // none of them used, the first pass stays at the working resolution.
@@ -569,16 +597,16 @@ FreeSpace FreeSpaceExtractor::extract(cv::InputArray imageIn) {
       for (int sector : d.probe->layout.seed_sector) pc.keep.push_back(sector_used[sector]);
       if (std::find(pc.keep.begin(), pc.keep.end(), 1) != pc.keep.end()) {
         first_level = d.probe.get();
-        cv::Mat img;
-        cv::resize(wc.img, img, first_level->size, 0, 0, cv::INTER_AREA);
-        cuesOf(*first_level, img, pc);
+        cv::resize(wc.img, pc.img, first_level->size, 0, 0, cv::INTER_AREA);
+        cuesOf(*first_level, pc);
       }
     }
     Level& lv = *first_level;
     const bool coarse = first_level != &d.work;
     Cues& c = coarse ? pc : wc;
     appearanceCosts(lv, c);
-    cv::Mat distance, non_floor;
+    cv::Mat& distance = d.reused.probe_distance;
+    cv::Mat& non_floor = d.reused.probe_non_floor;
     double threshold = 0.0;
     if (d.competing) nonFloorFront(lv, c, lv.layout.above_horizon, non_floor);
     floorFront(lv, c, distance, threshold);
@@ -598,10 +626,12 @@ FreeSpace FreeSpaceExtractor::extract(cv::InputArray imageIn) {
     if (d.competing) {
       cv::Mat unlike = (wc.likelihood < static_cast<float>(o.non_floor_likelihood)) & w.non_floor_region;
       cv::erode(unlike, unlike, disc(2));
-      nonFloorFront(d.work, wc, w.above_horizon | unlike, out.non_floor_distance);
+      nonFloorFront(d.work, wc, w.above_horizon | unlike, d.reused.work_non_floor);
     }
-    floorFront(d.work, wc, out.distance, out.threshold);
+    floorFront(d.work, wc, d.reused.work_distance, out.threshold);
   }
+  out.distance = d.reused.work_distance;
+  if (d.competing) out.non_floor_distance = d.reused.work_non_floor;
   if (o.threshold > 0.0) {
     out.threshold_method = ThresholdMethod::Given;
     out.confidence = 1.0;
@@ -623,25 +653,33 @@ FreeSpace FreeSpaceExtractor::extract(cv::InputArray imageIn) {
   // Back to full resolution: the distances are interpolated bilinearly, so
   // the outline falls between working pixels. An unreached working pixel
   // (NaN) makes the full-resolution pixels it weighs in NaN, never free:
-  // the outline stays within the reached pixels, on the safe side.
-  auto upsample = [&](cv::Mat& m) {
-    if (m.empty() || m.size() == camera.imageSize()) return;
-    cv::Mat f;
-    cv::resize(m, f, camera.imageSize(), 0, 0, cv::INTER_LINEAR);
-    m = f;
+  // the outline stays within the reached pixels, on the safe side. Only
+  // the mask's box is interpolated: past it, every working pixel a
+  // full-resolution one weighs in is outside the mirror (unreached, NaN),
+  // which is the value written there. The likelihood, blurred a little
+  // past the mirror, is 0 past the working cues' box, so it is
+  // interpolated on that box made full size.
+  const cv::Rect& roi = d.post;
+  auto upsample = [&](cv::Mat& m, const cv::Rect& box, float outside, cv::Mat& reused) {
+    if (m.empty()) return;
+    if (m.size() == camera.imageSize())  // the working map itself: the next frame writes it again
+      m = m.clone();
+    else
+      detail::upsampleLinear(m, camera.imageSize(), box, outside, reused), m = reused;
   };
-  upsample(out.distance);
-  upsample(out.non_floor_distance);
-  upsample(out.floor_likelihood);
+  const float nan = std::numeric_limits<float>::quiet_NaN();
+  upsample(out.distance, roi, nan, d.reused.distance);
+  upsample(out.non_floor_distance, roi, nan, d.reused.non_floor);
+  upsample(out.floor_likelihood, d.likelihood_box, 0.0f, d.reused.likelihood);
   // Where the fronts stopped: beyond it, a pixel was not reached.
   const float beyond = static_cast<float>(2.0 * (d.competing ? std::min(o.max_distance, o.competing_limit) : o.max_distance));
   const Layout& full = d.full;
-  const cv::Rect& roi = d.post;
   const cv::Mat full_domain = full.domain(roi), full_body = full.body.empty() ? cv::Mat() : full.body(roi);
   const cv::Mat distance = out.distance(roi), non_floor = d.competing ? out.non_floor_distance(roi) : cv::Mat();
   // Free: within the threshold (compared in float, as cv::compare does),
   // in the mirror, not where the non-floor front came first, not body.
-  cv::Mat mask(roi.size(), CV_8U);
+  cv::Mat& mask = d.reused.roi_mask;
+  mask.create(roi.size(), CV_8U);
   const float threshold = static_cast<float>(out.threshold);
   for (int y = 0; y < mask.rows; ++y) {
     const float* dist = distance.ptr<float>(y);
@@ -669,7 +707,7 @@ FreeSpace FreeSpaceExtractor::extract(cv::InputArray imageIn) {
     keepOnFloor(mask);
   }
   // Keep what touches the seed ring: the floor the robot stands on.
-  cv::Mat labels;
+  cv::Mat& labels = d.reused.labels;
   const int n = cv::connectedComponents(mask, labels, 8, CV_32S);
   std::vector<uint8_t> keep_label(n, 0);
   for (const cv::Point& p : full.touch_points)  // outside the box the mask is 0: nothing to touch
@@ -685,7 +723,8 @@ FreeSpace FreeSpaceExtractor::extract(cv::InputArray imageIn) {
     // (Areas counted here, not by connectedComponentsWithStats: its
     // parallel form allocates in OpenCV's worker threads and frees in the
     // caller's, which ThreadSanitizer cannot follow through TBB.)
-    cv::Mat holes(mask.size(), CV_8U);
+    cv::Mat& holes = d.reused.holes;
+    holes.create(mask.size(), CV_8U);
     for (int y = 0; y < mask.rows; ++y) {
       const uint8_t* k = mask.ptr<uint8_t>(y);
       const uint8_t* dom = full_domain.ptr<uint8_t>(y);
@@ -708,17 +747,21 @@ FreeSpace FreeSpaceExtractor::extract(cv::InputArray imageIn) {
     keepOnFloor(mask);
   }
   if (o.margin > 0) {  // a safety margin: boundaries are uncertain by about a pixel
-    cv::Mat inner;
-    cv::erode(mask, inner, disc(o.margin));
-    mask = inner;
+    cv::erode(mask, d.reused.inner, disc(o.margin));
+    std::swap(mask, d.reused.inner);
   }
-  out.mask = cv::Mat::zeros(camera.imageSize(), CV_8U);
-  mask.copyTo(out.mask(roi));
+  cv::Mat& full_mask = d.reused.mask;
+  if (!(full_mask.size() == camera.imageSize() && full_mask.type() == CV_8U && full_mask.u->refcount == 1))
+    full_mask = cv::Mat(camera.imageSize(), CV_8U);
+  full_mask.setTo(0);
+  mask.copyTo(full_mask(roi));
+  out.mask = full_mask;
   if (out.threshold_method == ThresholdMethod::CompetingFronts) {
     // How decisively the outline was drawn: the share of the pixels two to
     // three pixels outside it that the floor front reached clearly later
     // than the non-floor front (by a fiftieth of a full edge), or not at all.
-    cv::Mat outside, near;
+    cv::Mat& outside = d.reused.outside;
+    cv::Mat& near = d.reused.near;
     cv::dilate(mask, outside, disc(3));
     cv::dilate(mask, near, disc(1));
     size_t total = 0, decisive = 0;
@@ -740,7 +783,8 @@ FreeSpace FreeSpaceExtractor::extract(cv::InputArray imageIn) {
 
   std::vector<std::vector<cv::Point>> contours;
   std::vector<cv::Vec4i> hierarchy;
-  cv::findContours(mask.clone(), contours, hierarchy, cv::RETR_CCOMP, cv::CHAIN_APPROX_NONE, roi.tl());
+  mask.copyTo(d.reused.contours);
+  cv::findContours(d.reused.contours, contours, hierarchy, cv::RETR_CCOMP, cv::CHAIN_APPROX_NONE, roi.tl());
   for (size_t i = 0; i < contours.size(); ++i) {
     if (contours[i].size() < 3) continue;
     (hierarchy[i][3] < 0 ? out.outlines : out.holes).push_back(toPolygon(contours[i], o.polygon_tolerance));

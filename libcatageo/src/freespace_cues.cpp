@@ -133,18 +133,86 @@ cv::Mat workingImage(const cv::Mat& image) {
   return out;
 }
 
+void upsampleLinear(const cv::Mat& src, cv::Size size, const cv::Rect& roi, float outside, cv::Mat& dst) {
+  CV_Assert(src.type() == CV_32FC1 && !src.empty() && size.width >= src.cols && size.height >= src.rows &&
+            (roi & cv::Rect(cv::Point(), size)) == roi);
+  if (!(dst.size() == size && dst.type() == CV_32FC1 && dst.u && dst.u->refcount == 1 && dst.isContinuous()))
+    dst = cv::Mat(size, CV_32FC1);  // not overwriting a map someone else still holds
+  dst.setTo(outside);
+  // OpenCV's INTER_LINEAR for float maps (resizeGeneric_): a source
+  // coordinate (d + 0.5) / scale - 0.5 in float; columns clamped at the
+  // borders with weight 0 on the far neighbour, and past the last one the
+  // one sample alone; each row horizontally, then two rows blended.
+  const double scale_x = 1.0 / (static_cast<double>(size.width) / src.cols);
+  const double scale_y = 1.0 / (static_cast<double>(size.height) / src.rows);
+  std::vector<int> xofs(roi.width);
+  std::vector<float> xa(roi.width);
+  int pairs = roi.width;  // columns from `pairs` on take one sample alone
+  for (int i = 0; i < roi.width; ++i) {
+    const int dx = roi.x + i;
+    float fx = static_cast<float>((dx + 0.5) * scale_x - 0.5);
+    int sx = cvFloor(fx);
+    fx -= static_cast<float>(sx);
+    if (sx < 0) fx = 0.0f, sx = 0;
+    if (sx + 1 >= src.cols) pairs = std::min(pairs, i);
+    if (sx >= src.cols - 1) fx = 0.0f, sx = src.cols - 1;
+    xofs[i] = sx;
+    xa[i] = fx;
+  }
+  // The horizontal pass of a source row, cached for the two rows in use.
+  std::vector<float> rows[2] = {std::vector<float>(roi.width), std::vector<float>(roi.width)};
+  int cached[2] = {-1, -1};
+  auto horizontal = [&](int sy, int slot) {
+    if (cached[slot] == sy) return;
+    const float* S = src.ptr<float>(sy);
+    float* D = rows[slot].data();
+    int i = 0;
+    for (; i < pairs; ++i) D[i] = S[xofs[i]] * (1.0f - xa[i]) + S[xofs[i] + 1] * xa[i];
+    for (; i < roi.width; ++i) D[i] = S[xofs[i]];
+    cached[slot] = sy;
+  };
+  for (int j = 0; j < roi.height; ++j) {
+    const int dy = roi.y + j;
+    float fy = static_cast<float>((dy + 0.5) * scale_y - 0.5);
+    const int y0 = cvFloor(fy);
+    fy -= static_cast<float>(y0);
+    // Rows (not weights) are clamped at the top and bottom borders.
+    const int sy = std::clamp(y0, 0, src.rows - 1), sy1 = std::clamp(y0 + 1, 0, src.rows - 1);
+    // The slots follow the rows: a row moving from slot 1 to slot 0 is swapped, not recomputed.
+    if (cached[1] == sy) {
+      std::swap(rows[0], rows[1]);
+      std::swap(cached[0], cached[1]);
+    }
+    horizontal(sy, 0);
+    horizontal(sy1, 1);
+    const float b0 = 1.0f - fy, b1 = fy;
+    const float* __restrict S0 = rows[0].data();
+    const float* __restrict S1 = rows[1].data();
+    float* __restrict D = dst.ptr<float>(dy) + roi.x;
+    for (int i = 0; i < roi.width; ++i) D[i] = S0[i] * b0 + S1[i] * b1;
+  }
+}
+
 cv::Mat workingImage(const cv::Mat& image, cv::Size size) {
+  cv::Mat out;
+  workingImage(image, size, out);
+  return out;
+}
+
+void workingImage(const cv::Mat& image, cv::Size size, cv::Mat& out) {
   if (image.empty()) throw InvalidArgument("free space: the image is empty");
-  if (size == image.size()) return workingImage(image);
+  if (size == image.size()) {
+    out = workingImage(image);
+    return;
+  }
   if (size.width > image.cols || size.height > image.rows || size.width < 1 || size.height < 1)
     throw InvalidArgument("free space: the working size must be within the image's");
   if (image.channels() < 1 || image.channels() > 4) throw InvalidArgument("free space: 1 to 4 channels expected");
   // BGRA: the alpha channel is no colour; two channels: grey and alpha.
   const int cn = image.channels() == 4 ? 3 : image.channels() == 2 ? 1 : image.channels();
   const double unit = unitOf(image);
-  cv::Mat out(size, CV_MAKETYPE(CV_32F, cn));
+  out.create(size, CV_MAKETYPE(CV_32F, cn));
   areaResize(image, cn, unit, out);
-  return out;
 }
 
 cv::Mat edgeTensor(const cv::Mat& img, ColourMetric metric, double intensity_weight,
@@ -208,8 +276,14 @@ cv::Mat edgeTensor(const cv::Mat& img, ColourMetric metric, double intensity_wei
 }
 
 cv::Mat principalEdges(const cv::Mat& tensor) {
+  cv::Mat out;
+  principalEdges(tensor, out);
+  return out;
+}
+
+void principalEdges(const cv::Mat& tensor, cv::Mat& out) {
   CV_Assert(tensor.type() == CV_32FC3);
-  cv::Mat out(tensor.size(), CV_32FC4);
+  out.create(tensor.size(), CV_32FC4);
   for (int y = 0; y < tensor.rows; ++y) {
     const cv::Vec3f* t = tensor.ptr<cv::Vec3f>(y);
     cv::Vec4f* p = out.ptr<cv::Vec4f>(y);
@@ -229,7 +303,6 @@ cv::Mat principalEdges(const cv::Mat& tensor) {
       p[x] = cv::Vec4f(k1, vx * vx, vx * vy, vy * vy);
     }
   }
-  return out;
 }
 
 void edgeMetric(const cv::Mat& principal, const cv::Mat& weight, const cv::Mat& iso, double epsilon, double scale,

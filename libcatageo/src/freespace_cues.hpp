@@ -21,6 +21,16 @@ cv::Mat workingImage(const cv::Mat& image);
 /// cv::resize with INTER_AREA does (equal to float rounding), in one pass
 /// from the image's own depth.
 cv::Mat workingImage(const cv::Mat& image, cv::Size size);
+/// The same into `out`, reused when it has the size and type.
+void workingImage(const cv::Mat& image, cv::Size size, cv::Mat& out);
+
+/// cv::resize(src, dst, size, 0, 0, INTER_LINEAR) of a CV_32FC1 map to a
+/// size no smaller (OpenCV takes other paths down), the
+/// same to the bit (NaN included), computed inside `roi` only; dst is
+/// `outside` elsewhere, which is what cv::resize gives there when every
+/// source pixel that reaches past the roi is `outside`. dst is reused when
+/// it has the size and type and no other owner.
+void upsampleLinear(const cv::Mat& src, cv::Size size, const cv::Rect& roi, float outside, cv::Mat& dst);
 
 /// The edge tensor (t11, t12, t22) as CV_32FC3: Di Zenzo's of the channels
 /// (Paper), or of their photometric quasi-invariant derivatives with the
@@ -34,6 +44,8 @@ cv::Mat edgeTensor(const cv::Mat& image32, ColourMetric metric, double intensity
 /// eigenvalue k1 and unit eigenvector v1 as (k1, v1x^2, v1x v1y, v1y^2),
 /// CV_32FC4. Made once per frame: every front's metric starts from it.
 cv::Mat principalEdges(const cv::Mat& tensor);
+/// The same into `out` (a view of the right size and type is written in place).
+void principalEdges(const cv::Mat& tensor, cv::Mat& out);
 
 /// The metric k1 v1 v1^T + max(eps, k1 / a^2) I of principalEdges(),
 /// scaled per pixel by `weight` (CV_32F, optional), plus `iso` (CV_32F,
