@@ -3,6 +3,7 @@
 
 #include <catageo/error.hpp>
 
+#include <opencv2/core/hal/intrin.hpp>
 #include <opencv2/imgproc.hpp>
 
 #include <algorithm>
@@ -138,7 +139,11 @@ void upsampleLinear(const cv::Mat& src, cv::Size size, const cv::Rect& roi, floa
             (roi & cv::Rect(cv::Point(), size)) == roi);
   if (!(dst.size() == size && dst.type() == CV_32FC1 && dst.u && dst.u->refcount == 1 && dst.isContinuous()))
     dst = cv::Mat(size, CV_32FC1);  // not overwriting a map someone else still holds
-  dst.setTo(outside);
+  // Outside the box: the rows above and below it, the columns beside it.
+  dst.rowRange(0, roi.y).setTo(outside);
+  dst.rowRange(roi.y + roi.height, size.height).setTo(outside);
+  dst(cv::Rect(0, roi.y, roi.x, roi.height)).setTo(outside);
+  dst(cv::Rect(roi.x + roi.width, roi.y, size.width - roi.x - roi.width, roi.height)).setTo(outside);
   // OpenCV's INTER_LINEAR for float maps (resizeGeneric_): a source
   // coordinate (d + 0.5) / scale - 0.5 in float; columns clamped at the
   // borders with weight 0 on the far neighbour, and past the last one the
@@ -186,10 +191,17 @@ void upsampleLinear(const cv::Mat& src, cv::Size size, const cv::Rect& roi, floa
     horizontal(sy, 0);
     horizontal(sy1, 1);
     const float b0 = 1.0f - fy, b1 = fy;
-    const float* __restrict S0 = rows[0].data();
-    const float* __restrict S1 = rows[1].data();
-    float* __restrict D = dst.ptr<float>(dy) + roi.x;
-    for (int i = 0; i < roi.width; ++i) D[i] = S0[i] * b0 + S1[i] * b1;
+    const float* S0 = rows[0].data();
+    const float* S1 = rows[1].data();
+    float* D = dst.ptr<float>(dy) + roi.x;
+    int i = 0;
+#if CV_SIMD
+    // As OpenCV's VResizeLinearVec_32f: S0 b0 + (S1 b1), lane by lane.
+    const cv::v_float32 v0 = cv::vx_setall_f32(b0), v1 = cv::vx_setall_f32(b1);
+    for (; i + cv::v_float32::nlanes <= roi.width; i += cv::v_float32::nlanes)
+      cv::v_store(D + i, cv::v_muladd(cv::vx_load(S0 + i), v0, cv::vx_load(S1 + i) * v1));
+#endif
+    for (; i < roi.width; ++i) D[i] = S0[i] * b0 + S1[i] * b1;
   }
 }
 
