@@ -340,7 +340,10 @@ struct FreeSpaceExtractor::Impl {
   // FreeSpace are reused only once the caller has let them go.
   struct Reused {
     cv::Mat distance, non_floor, likelihood, mask;  // handed out
-    cv::Mat roi_mask, labels, holes, inner, outside, near, contours;
+    // The mask's box: the mask, its labels, and two images more, each of
+    // them used by steps one after the other (holes, then the eroded mask,
+    // the ring outside it, the copy findContours takes).
+    cv::Mat roi_mask, labels, spare, near;
     Cues work, probe;  // each level's
     cv::Mat metric, non_floor_cost, probe_distance, probe_non_floor, work_distance, work_non_floor;
   } reused;
@@ -723,7 +726,7 @@ FreeSpace FreeSpaceExtractor::extract(cv::InputArray imageIn) {
     // (Areas counted here, not by connectedComponentsWithStats: its
     // parallel form allocates in OpenCV's worker threads and frees in the
     // caller's, which ThreadSanitizer cannot follow through TBB.)
-    cv::Mat& holes = d.reused.holes;
+    cv::Mat& holes = d.reused.spare;
     holes.create(mask.size(), CV_8U);
     for (int y = 0; y < mask.rows; ++y) {
       const uint8_t* k = mask.ptr<uint8_t>(y);
@@ -747,8 +750,8 @@ FreeSpace FreeSpaceExtractor::extract(cv::InputArray imageIn) {
     keepOnFloor(mask);
   }
   if (o.margin > 0) {  // a safety margin: boundaries are uncertain by about a pixel
-    cv::erode(mask, d.reused.inner, disc(o.margin));
-    std::swap(mask, d.reused.inner);
+    cv::erode(mask, d.reused.spare, disc(o.margin));
+    std::swap(mask, d.reused.spare);
   }
   cv::Mat& full_mask = d.reused.mask;
   if (!(full_mask.size() == camera.imageSize() && full_mask.type() == CV_8U && full_mask.u->refcount == 1))
@@ -760,7 +763,7 @@ FreeSpace FreeSpaceExtractor::extract(cv::InputArray imageIn) {
     // How decisively the outline was drawn: the share of the pixels two to
     // three pixels outside it that the floor front reached clearly later
     // than the non-floor front (by a fiftieth of a full edge), or not at all.
-    cv::Mat& outside = d.reused.outside;
+    cv::Mat& outside = d.reused.spare;
     cv::Mat& near = d.reused.near;
     cv::dilate(mask, outside, disc(3));
     cv::dilate(mask, near, disc(1));
@@ -783,8 +786,8 @@ FreeSpace FreeSpaceExtractor::extract(cv::InputArray imageIn) {
 
   std::vector<std::vector<cv::Point>> contours;
   std::vector<cv::Vec4i> hierarchy;
-  mask.copyTo(d.reused.contours);
-  cv::findContours(d.reused.contours, contours, hierarchy, cv::RETR_CCOMP, cv::CHAIN_APPROX_NONE, roi.tl());
+  mask.copyTo(d.reused.spare);
+  cv::findContours(d.reused.spare, contours, hierarchy, cv::RETR_CCOMP, cv::CHAIN_APPROX_NONE, roi.tl());
   for (size_t i = 0; i < contours.size(); ++i) {
     if (contours[i].size() < 3) continue;
     (hierarchy[i][3] < 0 ? out.outlines : out.holes).push_back(toPolygon(contours[i], o.polygon_tolerance));
