@@ -12,10 +12,6 @@
 #include <opencv2/imgcodecs.hpp>
 #include <opencv2/imgproc.hpp>
 
-#include <cmath>
-#include <cstring>
-#include <limits>
-
 using namespace catageo;
 
 namespace {
@@ -318,44 +314,33 @@ TEST(FreeSpace, TheWorkingImageIsTheAreaAverageOpenCvMakes) {
   EXPECT_THROW(detail::workingImage(same, {31, 20}), InvalidArgument);
 }
 
-TEST(FreeSpace, UpsamplingInsideABoxIsOpenCvsBilinearResizeToTheBit) {
-  // Against cv::resize with INTER_LINEAR of the whole map: the samples'
-  // scales (non-integer, an exact double, one axis almost 1), NaN
-  // (unreached pixels) anywhere, boxes touching every border; outside the
-  // box, the constant.
-  cv::RNG rng(17);
-  struct Case {
-    cv::Size from, to;
+
+TEST(FreeSpace, AFrameTheCallerKeepsIsNotWrittenOverByTheNext) {
+  // The extractor keeps its buffers from frame to frame, the maps it hands
+  // out included: those are written again only once the caller lets them go.
+  const std::string base = kScenes + "obstacles_indoor_parabolic";
+  const UnifiedCamera cam = readCalibration(base + ".yaml");
+  const cv::Mat image = cv::imread(base + ".png");
+  cv::Mat flipped;
+  cv::flip(image, flipped, 1);  // another frame: the same camera, other free space
+  FreeSpaceExtractor extractor(cam);
+  const FreeSpace kept = extractor.extract(image);
+  const cv::Mat mask = kept.mask.clone(), distance = kept.distance.clone(), non_floor = kept.non_floor_distance.clone(),
+                likelihood = kept.floor_likelihood.clone();
+  FreeSpace next = extractor.extract(flipped);
+  ASSERT_GT(cv::countNonZero(next.mask != mask), 1000);  // a different result...
+  EXPECT_EQ(cv::countNonZero(kept.mask != mask), 0);     // ...beside the kept one, untouched
+  auto same = [](const cv::Mat& a, const cv::Mat& b) {  // NaN where NaN was
+    return cv::countNonZero((a != b) & (a == a)) == 0 && cv::countNonZero((a != a) != (b != b)) == 0;
   };
-  for (const Case& c : {Case{{446, 334}, {800, 600}}, Case{{418, 334}, {1280, 1024}}, Case{{320, 240}, {640, 480}},
-                        Case{{40, 33}, {97, 61}}, Case{{49, 13}, {50, 50}}, Case{{30, 20}, {60, 40}}}) {
-    cv::Mat src(c.from, CV_32FC1);
-    rng.fill(src, cv::RNG::UNIFORM, 0.0, 1.0);
-    for (int i = 0; i < src.rows * src.cols / 20; ++i)
-      src.at<float>(rng.uniform(0, src.rows), rng.uniform(0, src.cols)) = std::numeric_limits<float>::quiet_NaN();
-    cv::Mat expect;
-    cv::resize(src, expect, c.to, 0, 0, cv::INTER_LINEAR);
-    const cv::Rect whole(cv::Point(), c.to);
-    for (const cv::Rect& roi : {whole, cv::Rect(3, 2, c.to.width / 2, c.to.height / 3),
-                                cv::Rect(c.to.width / 3, c.to.height / 4, c.to.width - c.to.width / 3, c.to.height / 2)}) {
-      cv::Mat got;
-      detail::upsampleLinear(src, c.to, roi, -7.0f, got);
-      ASSERT_EQ(got.size(), c.to);
-      for (int y = 0; y < c.to.height; ++y)
-        for (int x = 0; x < c.to.width; ++x) {
-          const float g = got.at<float>(y, x), e = roi.contains({x, y}) ? expect.at<float>(y, x) : -7.0f;
-          ASSERT_TRUE(std::memcmp(&g, &e, sizeof g) == 0 || (std::isnan(g) && std::isnan(e)))
-              << c.from << " -> " << c.to << " at " << x << "," << y << ": " << g << " vs " << e;
-        }
-    }
-  }
-  // A map someone else holds is not overwritten; one nobody else holds is reused.
-  cv::Mat held(20, 30, CV_32FC1, cv::Scalar(5.0f)), dst = held;
-  detail::upsampleLinear(cv::Mat(10, 15, CV_32FC1, cv::Scalar(1.0f)), {30, 20}, {0, 0, 30, 20}, 0.0f, dst);
-  EXPECT_EQ(held.at<float>(3, 3), 5.0f);
-  EXPECT_EQ(dst.at<float>(3, 3), 1.0f);
-  const float* reused = dst.ptr<float>();
-  detail::upsampleLinear(cv::Mat(10, 15, CV_32FC1, cv::Scalar(2.0f)), {30, 20}, {0, 0, 30, 20}, 0.0f, dst);
-  EXPECT_EQ(dst.ptr<float>(), reused);
-  EXPECT_EQ(dst.at<float>(3, 3), 2.0f);
+  EXPECT_TRUE(same(kept.distance, distance));
+  EXPECT_TRUE(same(kept.non_floor_distance, non_floor));
+  EXPECT_TRUE(same(kept.floor_likelihood, likelihood));
+  // Let go, the same frame again gives the same result in the same memory.
+  const uchar* memory = next.distance.data;
+  const cv::Mat next_mask = next.mask.clone();
+  next = FreeSpace();
+  const FreeSpace again = extractor.extract(flipped);
+  EXPECT_EQ(again.distance.data, memory);
+  EXPECT_EQ(cv::countNonZero(again.mask != next_mask), 0);
 }

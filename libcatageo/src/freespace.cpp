@@ -11,7 +11,6 @@
 #include <algorithm>
 #include <chrono>
 #include <cmath>
-#include <limits>
 #include <sstream>
 
 namespace catageo {
@@ -330,7 +329,6 @@ struct FreeSpaceExtractor::Impl {
   double anisotropy = 0.0;
   Layout full;
   cv::Rect post;                 // where the full-resolution mask is made (see extract)
-  cv::Rect likelihood_box;       // the working cues' box at full resolution: the likelihood is 0 past it
   Level work;                    // the working resolution
   std::unique_ptr<Level> probe;  // the first pass's, when coarser
   detail::FloorModel model;
@@ -353,6 +351,13 @@ struct FreeSpaceExtractor::Impl {
 };
 
 namespace {
+
+// m made `size` x `type`, keeping its memory when nobody else holds it: a
+// map handed out with the last frame is written over only once the caller
+// has let it go.
+void reusable(cv::Mat& m, cv::Size size, int type) {
+  if (!(m.size() == size && m.type() == type && m.u && m.u->refcount == 1)) m = cv::Mat(size, type);
+}
 
 cv::Size workingSize(const UnifiedCamera& camera, const FreeSpaceOptions& o) {
   if (!(o.working_scale >= 0.0 && o.working_scale <= 1.0) || !std::isfinite(o.working_scale))
@@ -403,15 +408,6 @@ FreeSpaceExtractor::FreeSpaceExtractor(const UnifiedCamera& camera, const FreeSp
   // The first pass only teaches the floor model how the floor looks
   // farther out: a coarser one does, while its seed ring keeps a pixel.
   const cv::Size ws = d.work.size;
-  // Full-resolution pixels whose bilinear samples reach the working cues'
-  // box (a working pixel's neighbours, and a pixel more for rounding).
-  const cv::Rect& wb = d.work.cues;
-  const double kx = static_cast<double>(camera.imageSize().width) / ws.width,
-               ky = static_cast<double>(camera.imageSize().height) / ws.height;
-  const cv::Point lo(static_cast<int>(std::floor((wb.x - 1) * kx)) - 2, static_cast<int>(std::floor((wb.y - 1) * ky)) - 2);
-  const cv::Point hi(static_cast<int>(std::ceil((wb.x + wb.width + 1) * kx)) + 2,
-                     static_cast<int>(std::ceil((wb.y + wb.height + 1) * ky)) + 2);
-  d.likelihood_box = cv::Rect(lo, hi) & cv::Rect(cv::Point(0, 0), camera.imageSize());
   const cv::Size ps(static_cast<int>(std::lround(ws.width * o.first_pass_scale)),
                     static_cast<int>(std::lround(ws.height * o.first_pass_scale)));
   if (d.appearance > 0.0 && ps.width < ws.width && ps.width >= 8 && ps.height >= 8) {
@@ -656,27 +652,24 @@ FreeSpace FreeSpaceExtractor::extract(cv::InputArray imageIn) {
   // Back to full resolution: the distances are interpolated bilinearly, so
   // the outline falls between working pixels. An unreached working pixel
   // (NaN) makes the full-resolution pixels it weighs in NaN, never free:
-  // the outline stays within the reached pixels, on the safe side. Only
-  // the mask's box is interpolated: past it, every working pixel a
-  // full-resolution one weighs in is outside the mirror (unreached, NaN),
-  // which is the value written there. The likelihood, blurred a little
-  // past the mirror, is 0 past the working cues' box, so it is
-  // interpolated on that box made full size.
-  const cv::Rect& roi = d.post;
-  auto upsample = [&](cv::Mat& m, const cv::Rect& box, float outside, cv::Mat& reused) {
+  // the outline stays within the reached pixels, on the safe side.
+  auto upsample = [&](cv::Mat& m, cv::Mat& reused) {
     if (m.empty()) return;
-    if (m.size() == camera.imageSize())  // the working map itself: the next frame writes it again
+    if (m.size() == camera.imageSize()) {  // the working map itself: the next frame writes it again
       m = m.clone();
-    else
-      detail::upsampleLinear(m, camera.imageSize(), box, outside, reused), m = reused;
+      return;
+    }
+    reusable(reused, camera.imageSize(), CV_32F);
+    cv::resize(m, reused, camera.imageSize(), 0, 0, cv::INTER_LINEAR);
+    m = reused;
   };
-  const float nan = std::numeric_limits<float>::quiet_NaN();
-  upsample(out.distance, roi, nan, d.reused.distance);
-  upsample(out.non_floor_distance, roi, nan, d.reused.non_floor);
-  upsample(out.floor_likelihood, d.likelihood_box, 0.0f, d.reused.likelihood);
+  upsample(out.distance, d.reused.distance);
+  upsample(out.non_floor_distance, d.reused.non_floor);
+  upsample(out.floor_likelihood, d.reused.likelihood);
   // Where the fronts stopped: beyond it, a pixel was not reached.
   const float beyond = static_cast<float>(2.0 * (d.competing ? std::min(o.max_distance, o.competing_limit) : o.max_distance));
   const Layout& full = d.full;
+  const cv::Rect& roi = d.post;
   const cv::Mat full_domain = full.domain(roi), full_body = full.body.empty() ? cv::Mat() : full.body(roi);
   const cv::Mat distance = out.distance(roi), non_floor = d.competing ? out.non_floor_distance(roi) : cv::Mat();
   // Free: within the threshold (compared in float, as cv::compare does),
@@ -754,8 +747,7 @@ FreeSpace FreeSpaceExtractor::extract(cv::InputArray imageIn) {
     std::swap(mask, d.reused.spare);
   }
   cv::Mat& full_mask = d.reused.mask;
-  if (!(full_mask.size() == camera.imageSize() && full_mask.type() == CV_8U && full_mask.u->refcount == 1))
-    full_mask = cv::Mat(camera.imageSize(), CV_8U);
+  reusable(full_mask, camera.imageSize(), CV_8U);
   full_mask.setTo(0);
   mask.copyTo(full_mask(roi));
   out.mask = full_mask;

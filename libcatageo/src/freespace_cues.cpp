@@ -3,8 +3,6 @@
 
 #include <catageo/error.hpp>
 
-#include <opencv2/core/hal/intrin.hpp>
-#include <opencv2/core/utility.hpp>
 #include <opencv2/imgproc.hpp>
 
 #include <algorithm>
@@ -133,81 +131,6 @@ cv::Mat workingImage(const cv::Mat& image) {
   cv::Mat out;
   src.convertTo(out, CV_MAKETYPE(CV_32F, src.channels()), scale);
   return out;
-}
-
-void upsampleLinear(const cv::Mat& src, cv::Size size, const cv::Rect& roi, float outside, cv::Mat& dst) {
-  CV_Assert(src.type() == CV_32FC1 && !src.empty() && size.width >= src.cols && size.height >= src.rows &&
-            (roi & cv::Rect(cv::Point(), size)) == roi);
-  if (!(dst.size() == size && dst.type() == CV_32FC1 && dst.u && dst.u->refcount == 1 && dst.isContinuous()))
-    dst = cv::Mat(size, CV_32FC1);  // not overwriting a map someone else still holds
-  // Outside the box: the rows above and below it, the columns beside it.
-  dst.rowRange(0, roi.y).setTo(outside);
-  dst.rowRange(roi.y + roi.height, size.height).setTo(outside);
-  dst(cv::Rect(0, roi.y, roi.x, roi.height)).setTo(outside);
-  dst(cv::Rect(roi.x + roi.width, roi.y, size.width - roi.x - roi.width, roi.height)).setTo(outside);
-  // OpenCV's INTER_LINEAR for float maps (resizeGeneric_): a source
-  // coordinate (d + 0.5) / scale - 0.5 in float; columns clamped at the
-  // borders with weight 0 on the far neighbour, and past the last one the
-  // one sample alone; each row horizontally, then two rows blended.
-  const double scale_x = 1.0 / (static_cast<double>(size.width) / src.cols);
-  const double scale_y = 1.0 / (static_cast<double>(size.height) / src.rows);
-  std::vector<int> xofs(roi.width);
-  std::vector<float> xa(roi.width);
-  int pairs = roi.width;  // columns from `pairs` on take one sample alone
-  for (int i = 0; i < roi.width; ++i) {
-    const int dx = roi.x + i;
-    float fx = static_cast<float>((dx + 0.5) * scale_x - 0.5);
-    int sx = cvFloor(fx);
-    fx -= static_cast<float>(sx);
-    if (sx < 0) fx = 0.0f, sx = 0;
-    if (sx + 1 >= src.cols) pairs = std::min(pairs, i);
-    if (sx >= src.cols - 1) fx = 0.0f, sx = src.cols - 1;
-    xofs[i] = sx;
-    xa[i] = fx;
-  }
-  // Stripes of rows in parallel (as cv::resize), each with its own cache of
-  // the horizontal pass of the two source rows in use.
-  auto stripe = [&](const cv::Range& range) {
-    std::vector<float> rows[2] = {std::vector<float>(roi.width), std::vector<float>(roi.width)};
-    int cached[2] = {-1, -1};
-    auto horizontal = [&](int sy, int slot) {
-      if (cached[slot] == sy) return;
-      const float* S = src.ptr<float>(sy);
-      float* D = rows[slot].data();
-      int i = 0;
-      for (; i < pairs; ++i) D[i] = S[xofs[i]] * (1.0f - xa[i]) + S[xofs[i] + 1] * xa[i];
-      for (; i < roi.width; ++i) D[i] = S[xofs[i]];
-      cached[slot] = sy;
-    };
-    for (int j = range.start; j < range.end; ++j) {
-      const int dy = roi.y + j;
-      float fy = static_cast<float>((dy + 0.5) * scale_y - 0.5);
-      const int y0 = cvFloor(fy);
-      fy -= static_cast<float>(y0);
-      // Rows (not weights) are clamped at the top and bottom borders.
-      const int sy = std::clamp(y0, 0, src.rows - 1), sy1 = std::clamp(y0 + 1, 0, src.rows - 1);
-      // The slots follow the rows: a row moving from slot 1 to slot 0 is swapped, not recomputed.
-      if (cached[1] == sy) {
-        std::swap(rows[0], rows[1]);
-        std::swap(cached[0], cached[1]);
-      }
-      horizontal(sy, 0);
-      horizontal(sy1, 1);
-      const float b0 = 1.0f - fy, b1 = fy;
-      const float* S0 = rows[0].data();
-      const float* S1 = rows[1].data();
-      float* D = dst.ptr<float>(dy) + roi.x;
-      int i = 0;
-#if CV_SIMD
-      // As OpenCV's VResizeLinearVec_32f: S0 b0 + (S1 b1), lane by lane.
-      const cv::v_float32 v0 = cv::vx_setall_f32(b0), v1 = cv::vx_setall_f32(b1);
-      for (; i + cv::v_float32::nlanes <= roi.width; i += cv::v_float32::nlanes)
-        cv::v_store(D + i, cv::v_muladd(cv::vx_load(S0 + i), v0, cv::vx_load(S1 + i) * v1));
-#endif
-      for (; i < roi.width; ++i) D[i] = S0[i] * b0 + S1[i] * b1;
-    }
-  };
-  cv::parallel_for_(cv::Range(0, roi.height), stripe, std::max(1.0, roi.height / 64.0));
 }
 
 cv::Mat workingImage(const cv::Mat& image, cv::Size size) {

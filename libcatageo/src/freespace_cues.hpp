@@ -24,14 +24,6 @@ cv::Mat workingImage(const cv::Mat& image, cv::Size size);
 /// The same into `out`, reused when it has the size and type.
 void workingImage(const cv::Mat& image, cv::Size size, cv::Mat& out);
 
-/// cv::resize(src, dst, size, 0, 0, INTER_LINEAR) of a CV_32FC1 map to a
-/// size no smaller (OpenCV takes other paths down), the
-/// same to the bit (NaN included), computed inside `roi` only; dst is
-/// `outside` elsewhere, which is what cv::resize gives there when every
-/// source pixel that reaches past the roi is `outside`. dst is reused when
-/// it has the size and type and no other owner.
-void upsampleLinear(const cv::Mat& src, cv::Size size, const cv::Rect& roi, float outside, cv::Mat& dst);
-
 /// The edge tensor (t11, t12, t22) as CV_32FC3: Di Zenzo's of the channels
 /// (Paper), or of their photometric quasi-invariant derivatives with the
 /// shadow-shading direction weighted by `intensity_weight`. Gaussian
