@@ -10,7 +10,9 @@
 
 #include <gtest/gtest.h>
 #include <opencv2/imgcodecs.hpp>
+#include <opencv2/imgproc.hpp>
 
+#include <future>
 #include <thread>
 
 using namespace catageo;
@@ -59,4 +61,37 @@ TEST(Threads, FreeSpaceAndPlanningInParallel) {
   for (auto& t : threads) t.join();
   for (size_t i = 0; i < jobs.size(); ++i) EXPECT_EQ(parallel[i].pixels, serial[i].pixels) << i;
   for (const cv::Mat& m : masks) EXPECT_EQ(cv::countNonZero(m != serial_mask), 0);
+}
+
+TEST(Threads, AFrameReadOnAnotherThreadIsNotWrittenOverByTheNext) {
+  // A camera loop that hands each frame's free space to another thread:
+  // the extractor keeps its buffers, but writes a handed-out map again
+  // only once every copy of it is gone, whichever thread drops it last.
+  const std::string base = kScenes + "obstacles_indoor_parabolic";
+  const UnifiedCamera cam = readCalibration(base + ".yaml");
+  cv::Mat frames[2];
+  frames[0] = cv::imread(base + ".png");
+  cv::flip(frames[0], frames[1], 1);
+  // Where the free pixels are, summed (the flip keeps their count).
+  auto signature = [](const cv::Mat& mask) { return cv::moments(mask, true).m10; };
+  double expected[2];
+  for (int k = 0; k < 2; ++k) expected[k] = signature(extractFreeSpace(frames[k], cam).mask);
+  ASSERT_NE(expected[0], expected[1]);
+  FreeSpaceExtractor extractor(cam);
+  for (int i = 0; i < 4; ++i) {
+    FreeSpace handed = extractor.extract(frames[i % 2]);
+    double seen = -1.0;
+    std::promise<void> next_done;
+    std::thread reader([fs = handed, done = next_done.get_future(), &seen, &signature]() mutable {
+      done.wait();  // read once the next frame has been extracted
+      seen = signature(fs.mask);
+      fs = FreeSpace();  // the last copy let go on this thread
+    });
+    handed = FreeSpace();
+    const FreeSpace next = extractor.extract(frames[(i + 1) % 2]);
+    next_done.set_value();
+    reader.join();
+    EXPECT_EQ(seen, expected[i % 2]) << i;
+    EXPECT_EQ(signature(next.mask), expected[(i + 1) % 2]) << i;
+  }
 }

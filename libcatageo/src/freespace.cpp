@@ -354,9 +354,11 @@ namespace {
 
 // m made `size` x `type`, keeping its memory when nobody else holds it: a
 // map handed out with the last frame is written over only once the caller
-// has let it go.
+// has let it go (the count read atomically, as another thread may be
+// letting go of its copy).
 void reusable(cv::Mat& m, cv::Size size, int type) {
-  if (!(m.size() == size && m.type() == type && m.u && m.u->refcount == 1)) m = cv::Mat(size, type);
+  const bool alone = m.u && CV_XADD(&m.u->refcount, 0) == 1;
+  if (!(alone && m.size() == size && m.type() == type)) m = cv::Mat(size, type);
 }
 
 cv::Size workingSize(const UnifiedCamera& camera, const FreeSpaceOptions& o) {
