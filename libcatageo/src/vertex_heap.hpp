@@ -77,9 +77,20 @@ class VertexHeap {
       const int32_t first = 4 * i + 1;
       if (first >= n) break;
       int32_t c = first;
-      const int32_t last = std::min(first + 4, n);
-      for (int32_t j = first + 1; j < last; ++j)
-        if (heap_[j].key < heap_[c].key) c = j;
+      if (first + 3 < n) {
+        // Four children: a tournament of selects, not a chain of branches
+        // (which child is least is a coin toss the branch predictor loses,
+        // and popping was a third of a lattice solve). Ties go left, so the
+        // child is the first least one, as in the loop below.
+        const Entry* h = &heap_[first];
+        const int32_t a = h[1].key < h[0].key;        // 0 or 1
+        const int32_t b = 2 + (h[3].key < h[2].key);  // 2 or 3
+        const int32_t right = h[b].key < h[a].key;
+        c = first + a + (b - a) * right;  // arithmetic: the compiler left a ?: as a branch
+      } else {
+        for (int32_t j = first + 1; j < n; ++j)
+          if (heap_[j].key < heap_[c].key) c = j;
+      }
       if (heap_[c].key >= e.key) break;
       heap_[i] = heap_[c];
       pos_[heap_[i].vertex] = i;
