@@ -448,8 +448,7 @@ FreeSpace FreeSpaceExtractor::extract(cv::InputArray imageIn) {
 
   // What each level's fronts read (Cues): its image, its edges (after a
   // median filter that removes thin lines), the floor's likelihood and the
-  // costs made of it.
-  // c.img is the level's image.
+  // costs made of it. cuesOf starts from the level's image in c.img.
   auto cuesOf = [&](const Level& lv, Cues& c) {
     c.lambda = static_cast<float>(d.appearance / lv.scale);
     // The cues of the mirror's box only (cueBox): the same values there.
@@ -504,8 +503,8 @@ FreeSpace FreeSpaceExtractor::extract(cv::InputArray imageIn) {
   auto nonFloorFront = [&](Level& lv, const Cues& c, const cv::Mat& seeds, cv::Mat& distance) {
     cv::Mat cost;  // what looks like floor slows it down
     if (!c.likelihood.empty() && o.non_floor_appearance > 0.0) {
+      cv::pow(c.likelihood * (static_cast<float>(o.non_floor_appearance) * c.lambda), 2.0, d.reused.non_floor_cost);
       cost = d.reused.non_floor_cost;
-      cv::pow(c.likelihood * (static_cast<float>(o.non_floor_appearance) * c.lambda), 2.0, cost);
     }
     detail::edgeMetric(c.edges, cv::Mat(), cost, o.colour.epsilon, o.colour.scale, d.anisotropy, G);
     hybridSphere(lv);

@@ -113,6 +113,23 @@ def test_an_extractor_gives_the_free_space_frame_after_frame(parabolic, hall_ima
     assert extractor.options.max_distance == 3.0 and extractor.camera.image_size == (800, 600)
 
 
+def test_arrays_of_an_earlier_frame_stay_as_they_were(parabolic, hall_image):
+    # The extractor keeps its buffers from frame to frame; arrays taken from
+    # a FreeSpace (views of its memory) keep that memory theirs, even once
+    # the FreeSpace object itself is gone.
+    extractor = catageo.FreeSpaceExtractor(parabolic)
+    first = extractor.extract(hall_image)
+    mask, distance = first.mask, first.distance
+    kept_mask, kept_distance = mask.copy(), distance.copy()
+    del first
+    flipped = np.ascontiguousarray(hall_image[:, ::-1])
+    for _ in range(2):
+        other = extractor.extract(flipped)
+        assert (other.mask != kept_mask).sum() > 1000
+    np.testing.assert_array_equal(mask, kept_mask)
+    np.testing.assert_array_equal(distance, kept_distance)  # NaN where NaN was
+
+
 def test_without_a_valley_the_threshold_is_otsus_split():
     D = (0.0003 * np.arange(10000, dtype=np.float32)).reshape(100, 100)  # uniform on [0, 3)
     choice = catageo.choose_threshold(D, 3.0)

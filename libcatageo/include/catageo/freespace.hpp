@@ -150,8 +150,11 @@ struct FreeSpace {
 };
 
 /// Free space frame after frame for one camera: the domain, the seed ring
-/// and the solver's buffers are made once. One thread at a time; one
-/// extractor per thread for parallel frames.
+/// and the solver's buffers are made once, and the frame's buffers are
+/// kept for the next. One thread at a time; one extractor per thread for
+/// parallel frames. A FreeSpace it returned is the caller's for as long as
+/// any copy of it lives (on any thread); its memory is used again for a
+/// later frame only once every copy is gone.
 class CATAGEO_EXPORT FreeSpaceExtractor {
  public:
   /// Throws InvalidArgument for bad options.
