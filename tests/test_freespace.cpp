@@ -314,7 +314,6 @@ TEST(FreeSpace, TheWorkingImageIsTheAreaAverageOpenCvMakes) {
   EXPECT_THROW(detail::workingImage(same, {31, 20}), InvalidArgument);
 }
 
-
 TEST(FreeSpace, AFrameTheCallerKeepsIsNotWrittenOverByTheNext) {
   // The extractor keeps its buffers from frame to frame, the maps it hands
   // out included: those are written again only once the caller lets them go.
