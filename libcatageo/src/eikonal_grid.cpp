@@ -681,22 +681,25 @@ FastMarchingSummary GridFastMarching::solve(const FastMarchingOptions& options) 
   // lattice vectors ea and eb from x and the mean metric of the three
   // pixels; +inf when that metric makes the angle at x obtuse.
   // Triangle k of x, (x; a = x + n_k, b = x + n_k+1), from tabulated forms.
-  auto stencilTriangle = [&](int x, int a, int b, int k) {
+  // In float, as the distances and the metric are stored: the update's
+  // square root and divisions are half the latency of double ones, and
+  // rounding stays far below the first-order scheme's error.
+  auto stencilTriangle = [&](int x, int a, int b, int k) -> float {
     const float* gx = &G[3 * x];
     const float* ga = &G[3 * a];
     const float* gb = &G[3 * b];
     constexpr float third = 1.0f / 3.0f;
     const float mean[3] = {(gx[0] + ga[0] + gb[0]) * third, (gx[1] + ga[1] + gb[1]) * third,
                            (gx[2] + ga[2] + gb[2]) * third};
-    const double A = kTriA[k].of(mean), B = kTriB[k].of(mean), C = kEdge[k].of(mean);
-    if (C + B < 0.0) return kInfD;  // e.G (e + w) < 0: obtuse at x in the mean metric
-    const double K = static_cast<double>(mean[0]) * mean[2] - static_cast<double>(mean[1]) * mean[1];
-    const double D1 = D[a], delta = D[b] - D1;
-    const double denom = A - delta * delta;
-    if (!(denom > 0.0)) return kInfD;
-    const double sq = std::sqrt(K / denom);
-    const double l = (-B - delta * sq) / A;
-    if (!(l > 0.0 && l < 1.0)) return kInfD;
+    const float A = kTriA[k].of(mean), B = kTriB[k].of(mean), C = kEdge[k].of(mean);
+    if (C + B < 0.0f) return INFINITY;  // e.G (e + w) < 0: obtuse at x in the mean metric
+    const float K = mean[0] * mean[2] - mean[1] * mean[1];
+    const float D1 = D[a], delta = D[b] - D1;
+    const float denom = A - delta * delta;
+    if (!(denom > 0.0f)) return INFINITY;
+    const float sq = std::sqrt(K / denom);
+    const float l = (-B - delta * sq) / A;
+    if (!(l > 0.0f && l < 1.0f)) return INFINITY;
     return D1 + l * delta + sq;
   };
   auto triangle = [&](int x, int a, int b, Offset ea, Offset eb) {
@@ -745,13 +748,13 @@ FastMarchingSummary GridFastMarching::solve(const FastMarchingOptions& options) 
       if (S[x] >= kAccepted) continue;
       // v is x's neighbour in direction j; x's triangles j-1 and j hold it.
       const int j = (k + 4) & 7;
-      double best;
+      float best;
       {
         const float* gx = &G[3 * x];
         const float* gv = &G[3 * v];
         const float mean[3] = {0.5f * (gx[0] + gv[0]), 0.5f * (gx[1] + gv[1]), 0.5f * (gx[2] + gv[2])};
-        const double len = std::sqrt(static_cast<double>(kEdge[j].of(mean)));
-        best = len < kInfD ? Dv + len : kInfD;  // NaN where a speed is zero
+        const float len = std::sqrt(kEdge[j].of(mean));
+        best = len < INFINITY ? Dv + len : INFINITY;  // NaN where a speed is zero
       }
       const uint8_t ob = OB[x];
       {  // triangle j: (x; n_j, n_j+1)
@@ -763,7 +766,8 @@ FastMarchingSummary GridFastMarching::solve(const FastMarchingOptions& options) 
           SplitSequence sq;
           int idx[(1 << kMaxSplitDepth) + 1];
           splitIndices(x, j, sq, idx);
-          if (idx[1] >= 0 && S[idx[1]] == kAccepted) best = std::min(best, triangle(x, v, idx[1], sq.v[0], sq.v[1]));
+          if (idx[1] >= 0 && S[idx[1]] == kAccepted)
+            best = std::min(best, static_cast<float>(triangle(x, v, idx[1], sq.v[0], sq.v[1])));
         }
       }
       {  // triangle j-1: (x; n_j-1, n_j)
@@ -776,7 +780,8 @@ FastMarchingSummary GridFastMarching::solve(const FastMarchingOptions& options) 
           int idx[(1 << kMaxSplitDepth) + 1];
           splitIndices(x, jp, sq, idx);
           const int q = sq.n - 2;
-          if (idx[q] >= 0 && S[idx[q]] == kAccepted) best = std::min(best, triangle(x, idx[q], v, sq.v[q], sq.v[q + 1]));
+          if (idx[q] >= 0 && S[idx[q]] == kAccepted)
+            best = std::min(best, static_cast<float>(triangle(x, idx[q], v, sq.v[q], sq.v[q + 1])));
         }
       }
       improve(x, best);
