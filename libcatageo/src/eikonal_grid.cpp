@@ -316,6 +316,31 @@ void fillFromSamples(GridMetricData& d, cv::InputArray tensorsIn, cv::InputArray
   if (d.width != t.cols || d.height != t.rows || d.g.size() != 3 * d.padded()) d.allocate(t.size());
   d.field.reset();
   bool any_obtuse = false;
+  if (t.depth() == CV_32F) {
+    // Floats (a free-space metric per front and frame): stored as they
+    // come, so the test of positive definiteness is made once.
+    for (int y = 0; y < t.rows; ++y) {
+      const uint8_t* dom = domain.empty() ? nullptr : domain.ptr<uint8_t>(y);
+      const float* tf = t.ptr<float>(y);
+      float* g = &d.g[3 * d.index(0, y)];
+      uint8_t* defined = &d.defined[d.index(0, y)];
+      for (int x = 0; x < t.cols; ++x, g += 3, tf += 3) {
+        if ((dom && !dom[x]) || !isSpd(tf[0], tf[1], tf[2])) {
+          g[0] = g[1] = g[2] = kNaNf;
+          defined[x] = 0;
+          continue;
+        }
+        g[0] = tf[0];
+        g[1] = tf[1];
+        g[2] = tf[2];
+        defined[x] = 1;
+        if (!any_obtuse)
+          for (int k = 0; k < 4; ++k) any_obtuse = any_obtuse || detail::obtuseAt(g, k);
+      }
+    }
+    d.deriveStencils(!any_obtuse);
+    return;
+  }
   for (int y = 0; y < t.rows; ++y) {
     const uint8_t* dom = domain.empty() ? nullptr : domain.ptr<uint8_t>(y);
     const float* tf = t.depth() == CV_32F ? t.ptr<float>(y) : nullptr;
