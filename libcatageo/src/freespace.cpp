@@ -500,7 +500,7 @@ FreeSpace FreeSpaceExtractor::extract(cv::InputArray imageIn) {
   // The non-floor front, from what is never floor, in the edges alone: it
   // flows down walls and through everything not separated from them by an
   // edge, and stops at edges, where it meets the floor front.
-  auto nonFloorFront = [&](Level& lv, const Cues& c, const cv::Mat& seeds, cv::Mat& distance) {
+  auto nonFloorFront = [&](Level& lv, const Cues& c, const cv::Mat& seeds, cv::Mat& distance, double limit) {
     cv::Mat cost;  // what looks like floor slows it down
     if (!c.likelihood.empty() && o.non_floor_appearance > 0.0) {
       cv::pow(c.likelihood * (static_cast<float>(o.non_floor_appearance) * c.lambda), 2.0, d.reused.non_floor_cost);
@@ -513,7 +513,7 @@ FreeSpace FreeSpaceExtractor::extract(cv::InputArray imageIn) {
     // Beyond the limit its value changes nothing: the floor front stops
     // there too, and wins whatever the non-floor front reaches later.
     FastMarchingOptions no;
-    no.max_distance = std::min(o.max_distance, o.competing_limit);
+    no.max_distance = limit;
     lv.solver->solve(no);
     lv.solver->distance().copyTo(distance);
   };
@@ -522,7 +522,7 @@ FreeSpace FreeSpaceExtractor::extract(cv::InputArray imageIn) {
   // the competing front, it runs to max_distance (the first arrival
   // decides); alone, it stops once its threshold is known.
   ValleyFinder finder(o.max_distance);
-  auto floorFront = [&](Level& lv, const Cues& c, cv::Mat& distance, double& threshold) {
+  auto floorFront = [&](Level& lv, const Cues& c, cv::Mat& distance, double& threshold, double reach = INFINITY) {
     const Layout& l = lv.layout;
     detail::edgeMetric(c.edges, c.edge_weight, c.floor_cost, o.colour.epsilon, o.colour.scale, d.anisotropy, G);
     hybridSphere(lv);
@@ -548,9 +548,9 @@ FreeSpace FreeSpaceExtractor::extract(cv::InputArray imageIn) {
     fo.max_distance = o.max_distance;
     finder = ValleyFinder(o.max_distance);
     if (o.threshold > 0.0)
-      fo.max_distance = std::min(o.max_distance, o.threshold);
+      fo.max_distance = std::min({o.max_distance, o.threshold, reach});
     else if (d.competing)
-      fo.max_distance = std::min(o.max_distance, o.competing_limit);
+      fo.max_distance = std::min({o.max_distance, o.competing_limit, reach});
     else
       fo.stop_when = [&](double dist) { return finder.add(dist); };
     lv.solver->solve(fo);
@@ -576,8 +576,9 @@ FreeSpace FreeSpaceExtractor::extract(cv::InputArray imageIn) {
     c.floor_cost = 1.0f - c.likelihood;
     cv::pow(c.floor_cost * c.lambda, 2.0, c.floor_cost);
   };
+  const double limit = std::min(o.max_distance, o.competing_limit);  // the non-floor front's
   if (d.appearance <= 0.0) {  // one pass, on the image's edges alone
-    if (d.competing) nonFloorFront(d.work, wc, w.above_horizon, d.reused.work_non_floor);
+    if (d.competing) nonFloorFront(d.work, wc, w.above_horizon, d.reused.work_non_floor, limit);
     floorFront(d.work, wc, d.reused.work_distance, out.threshold);
   } else {
     // A first pass, coarser when there is a probe level: the floor it
@@ -607,13 +608,23 @@ FreeSpace FreeSpaceExtractor::extract(cv::InputArray imageIn) {
     appearanceCosts(lv, c);
     cv::Mat& distance = d.reused.probe_distance;
     cv::Mat& non_floor = d.reused.probe_non_floor;
+    // The first pass reads the floor front up to half its threshold and
+    // the non-floor front up to a quarter of the limit beyond that: each
+    // stops a hundredth of the limit further (a margin over float
+    // rounding), and what they reach is the same as when they go on.
+    // With a threshold found from the histogram the floor front goes on.
     double threshold = 0.0;
-    if (d.competing) nonFloorFront(lv, c, lv.layout.above_horizon, non_floor);
-    floorFront(lv, c, distance, threshold);
+    const double known = o.threshold > 0.0 ? o.threshold : d.competing ? limit : 0.0;  // before the front
+    const double margin = 0.01 * o.competing_limit;
+    if (d.competing)
+      nonFloorFront(lv, c, lv.layout.above_horizon, non_floor,
+                    std::min(limit, 0.5 * known + 0.25 * o.competing_limit + margin));
+    floorFront(lv, c, distance, threshold, known > 0.0 ? 0.5 * known + margin : INFINITY);
     cv::Mat first = (distance <= 0.5 * threshold) & lv.layout.domain;
     if (d.competing) {  // won clearly: by more than a quarter of the limit
-      non_floor.setTo(1e6f, non_floor != non_floor);
+      cv::patchNaNs(non_floor, 1e6);  // not reached (OpenCV 4.6: NaN != NaN is false for most pixels)
       first &= (non_floor - distance) > static_cast<float>(0.25 * o.competing_limit);
+      first &= lv.layout.non_floor_region;  // never the body: the model learns the floor
     }
     cv::erode(first, first, disc(2));
     if (coarse) {
@@ -626,7 +637,7 @@ FreeSpace FreeSpaceExtractor::extract(cv::InputArray imageIn) {
     if (d.competing) {
       cv::Mat unlike = (wc.likelihood < static_cast<float>(o.non_floor_likelihood)) & w.non_floor_region;
       cv::erode(unlike, unlike, disc(2));
-      nonFloorFront(d.work, wc, w.above_horizon | unlike, d.reused.work_non_floor);
+      nonFloorFront(d.work, wc, w.above_horizon | unlike, d.reused.work_non_floor, limit);
     }
     floorFront(d.work, wc, d.reused.work_distance, out.threshold);
   }
