@@ -330,7 +330,9 @@ TEST(FreeSpace, AFrameTheCallerKeepsIsNotWrittenOverByTheNext) {
   ASSERT_GT(cv::countNonZero(next.mask != mask), 1000);  // a different result...
   EXPECT_EQ(cv::countNonZero(kept.mask != mask), 0);     // ...beside the kept one, untouched
   auto same = [](const cv::Mat& a, const cv::Mat& b) {  // NaN where NaN was
-    return cv::countNonZero((a != b) & (a == a)) == 0 && cv::countNonZero((a != a) != (b != b)) == 0;
+    // NaN found with ==: OpenCV 4.6's vectorised != calls most NaN equal.
+    const cv::Mat fa = a == a, fb = b == b;
+    return cv::countNonZero((a != b) & fa & fb) == 0 && cv::countNonZero(fa != fb) == 0;
   };
   EXPECT_TRUE(same(kept.distance, distance));
   EXPECT_TRUE(same(kept.non_floor_distance, non_floor));
