@@ -714,17 +714,18 @@ FreeSpace FreeSpaceExtractor::extract(cv::InputArray imageIn) {
     cv::morphologyEx(mask, mask, cv::MORPH_CLOSE, k);
     keepOnFloor(mask);
   }
-  // Keep what touches the seed ring: the floor the robot stands on.
+  // Keep what touches the seed ring: the floor the robot stands on. Its
+  // 8-connected components are flooded from the ring (a few of the mask's
+  // pixels, where labelling every component reads them all).
   cv::Mat& labels = d.reused.labels;
-  const int n = cv::connectedComponents(mask, labels, 8, CV_32S);
-  std::vector<uint8_t> keep_label(n, 0);
-  for (const cv::Point& p : full.touch_points)  // outside the box the mask is 0: nothing to touch
-    if (roi.contains(p)) keep_label[labels.at<int>(p - roi.tl())] = 255;
-  keep_label[0] = 0;
-  for (int y = 0; y < labels.rows; ++y) {
-    const int* l = labels.ptr<int>(y);
+  for (const cv::Point& p : full.touch_points) {  // outside the box the mask is 0: nothing to touch
+    if (!roi.contains(p)) continue;
+    const cv::Point q = p - roi.tl();
+    if (mask.at<uint8_t>(q) == 255) cv::floodFill(mask, q, cv::Scalar(128), nullptr, cv::Scalar(), cv::Scalar(), 8);
+  }
+  for (int y = 0; y < mask.rows; ++y) {
     uint8_t* m = mask.ptr<uint8_t>(y);
-    for (int x = 0; x < labels.cols; ++x) m[x] = keep_label[l[x]];
+    for (int x = 0; x < mask.cols; ++x) m[x] = m[x] == 128 ? 255 : 0;
   }
   // Fill small holes (texture, specks); the blind spot is never free.
   {
