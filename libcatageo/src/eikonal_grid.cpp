@@ -707,8 +707,8 @@ FastMarchingSummary GridFastMarching::solve(const FastMarchingOptions& options) 
   // pixels; +inf when that metric makes the angle at x obtuse.
   // Triangle k of x, (x; a = x + n_k, b = x + n_k+1), from tabulated forms.
   // In float, as the distances and the metric are stored: the update's
-  // square root and divisions are half the latency of double ones, and
-  // rounding stays far below the first-order scheme's error.
+  // square root and divisions take less time than in double, and rounding
+  // stays far below the first-order scheme's error.
   auto stencilTriangle = [&](int x, int a, int b, int k) -> float {
     const float* gx = &G[3 * x];
     const float* ga = &G[3 * a];

@@ -715,8 +715,8 @@ FreeSpace FreeSpaceExtractor::extract(cv::InputArray imageIn) {
     keepOnFloor(mask);
   }
   // Keep what touches the seed ring: the floor the robot stands on. Its
-  // 8-connected components are flooded from the ring (a few of the mask's
-  // pixels, where labelling every component reads them all).
+  // 8-connected components are flooded from the ring, which reads the
+  // components kept and their outline, not every pixel of the box.
   cv::Mat& labels = d.reused.labels;
   for (const cv::Point& p : full.touch_points) {  // outside the box the mask is 0: nothing to touch
     if (!roi.contains(p)) continue;
