@@ -14,6 +14,7 @@
 #include <cmath>
 #include <limits>
 #include <sstream>
+#include <type_traits>
 
 namespace catageo {
 namespace detail {
@@ -305,6 +306,41 @@ GridMetric::GridMetric(const MetricField& metric, cv::Size size, cv::InputArray 
 
 namespace {
 
+// Writes samples of type T (float or double) into d; true when some
+// stencil triangle is obtuse.
+template <typename T>
+bool fillRows(GridMetricData& d, const cv::Mat& t, const cv::Mat& domain) {
+  bool any_obtuse = false;
+  for (int y = 0; y < t.rows; ++y) {
+    const uint8_t* dom = domain.empty() ? nullptr : domain.ptr<uint8_t>(y);
+    const T* s = t.ptr<T>(y);
+    float* g = &d.g[3 * d.index(0, y)];
+    uint8_t* defined = &d.defined[d.index(0, y)];
+    for (int x = 0; x < t.cols; ++x, g += 3, s += 3) {
+      if ((dom && !dom[x]) || !isSpd(s[0], s[1], s[2])) {
+        g[0] = g[1] = g[2] = kNaNf;
+        defined[x] = 0;
+        continue;
+      }
+      g[0] = static_cast<float>(s[0]);
+      g[1] = static_cast<float>(s[1]);
+      g[2] = static_cast<float>(s[2]);
+      // Doubles rounded to float may lose the positive definiteness of a
+      // near-singular G; floats are stored as they come, tested once.
+      if constexpr (std::is_same_v<T, double>) {
+        if (!isSpd(g[0], g[1], g[2])) {
+          defined[x] = 0;
+          continue;
+        }
+      }
+      defined[x] = 1;
+      if (!any_obtuse)
+        for (int k = 0; k < 4; ++k) any_obtuse = any_obtuse || detail::obtuseAt(g, k);
+    }
+  }
+  return any_obtuse;
+}
+
 // Fills d from samples (g11, g12, g22) per pixel, restricted to domain.
 void fillFromSamples(GridMetricData& d, cv::InputArray tensorsIn, cv::InputArray domainIn) {
   const cv::Mat t = tensorsIn.getMat();
@@ -315,55 +351,7 @@ void fillFromSamples(GridMetricData& d, cv::InputArray tensorsIn, cv::InputArray
   // pixel below, and its padding is still undefined: no fill first.
   if (d.width != t.cols || d.height != t.rows || d.g.size() != 3 * d.padded()) d.allocate(t.size());
   d.field.reset();
-  bool any_obtuse = false;
-  if (t.depth() == CV_32F) {
-    // Floats (a free-space metric per front and frame): stored as they
-    // come, so the test of positive definiteness is made once.
-    for (int y = 0; y < t.rows; ++y) {
-      const uint8_t* dom = domain.empty() ? nullptr : domain.ptr<uint8_t>(y);
-      const float* tf = t.ptr<float>(y);
-      float* g = &d.g[3 * d.index(0, y)];
-      uint8_t* defined = &d.defined[d.index(0, y)];
-      for (int x = 0; x < t.cols; ++x, g += 3, tf += 3) {
-        if ((dom && !dom[x]) || !isSpd(tf[0], tf[1], tf[2])) {
-          g[0] = g[1] = g[2] = kNaNf;
-          defined[x] = 0;
-          continue;
-        }
-        g[0] = tf[0];
-        g[1] = tf[1];
-        g[2] = tf[2];
-        defined[x] = 1;
-        if (!any_obtuse)
-          for (int k = 0; k < 4; ++k) any_obtuse = any_obtuse || detail::obtuseAt(g, k);
-      }
-    }
-    d.deriveStencils(!any_obtuse);
-    return;
-  }
-  for (int y = 0; y < t.rows; ++y) {
-    const uint8_t* dom = domain.empty() ? nullptr : domain.ptr<uint8_t>(y);
-    const float* tf = t.depth() == CV_32F ? t.ptr<float>(y) : nullptr;
-    const double* td = t.depth() == CV_64F ? t.ptr<double>(y) : nullptr;
-    for (int x = 0; x < t.cols; ++x) {
-      const int i = d.index(x, y);
-      float* g = &d.g[3 * i];
-      const double g11 = tf ? tf[3 * x] : td[3 * x], g12 = tf ? tf[3 * x + 1] : td[3 * x + 1],
-                   g22 = tf ? tf[3 * x + 2] : td[3 * x + 2];
-      if ((dom && !dom[x]) || !isSpd(g11, g12, g22)) {
-        g[0] = g[1] = g[2] = kNaNf;
-        d.defined[i] = 0;
-        continue;
-      }
-      g[0] = static_cast<float>(g11);
-      g[1] = static_cast<float>(g12);
-      g[2] = static_cast<float>(g22);
-      // float rounding may break positive definiteness of a near-singular G
-      d.defined[i] = isSpd(g[0], g[1], g[2]) ? 1 : 0;
-      if (!d.defined[i]) continue;
-      for (int k = 0; k < 4; ++k) any_obtuse = any_obtuse || detail::obtuseAt(g, k);
-    }
-  }
+  const bool any_obtuse = t.depth() == CV_32F ? fillRows<float>(d, t, domain) : fillRows<double>(d, t, domain);
   d.deriveStencils(!any_obtuse);  // all acute (a bounded-anisotropy metric): no splits to derive
 }
 

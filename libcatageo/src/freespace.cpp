@@ -615,11 +615,11 @@ FreeSpace FreeSpaceExtractor::extract(cv::InputArray imageIn) {
     // With a threshold found from the histogram the floor front goes on.
     double threshold = 0.0;
     const double known = o.threshold > 0.0 ? o.threshold : d.competing ? limit : 0.0;  // before the front
-    const double margin = 0.01 * o.competing_limit;
+    const double slack = 0.01 * o.competing_limit;  // over float rounding
     if (d.competing)
       nonFloorFront(lv, c, lv.layout.above_horizon, non_floor,
-                    std::min(limit, 0.5 * known + 0.25 * o.competing_limit + margin));
-    floorFront(lv, c, distance, threshold, known > 0.0 ? 0.5 * known + margin : INFINITY);
+                    std::min(limit, 0.5 * known + 0.25 * o.competing_limit + slack));
+    floorFront(lv, c, distance, threshold, known > 0.0 ? 0.5 * known + slack : INFINITY);
     cv::Mat first = (distance <= 0.5 * threshold) & lv.layout.domain;
     if (d.competing) {  // won clearly: by more than a quarter of the limit
       cv::patchNaNs(non_floor, 1e6);  // not reached (OpenCV 4.6: NaN != NaN is false for most pixels)
@@ -717,7 +717,6 @@ FreeSpace FreeSpaceExtractor::extract(cv::InputArray imageIn) {
   // Keep what touches the seed ring: the floor the robot stands on. Its
   // 8-connected components are flooded from the ring, which reads the
   // components kept and their outline, not every pixel of the box.
-  cv::Mat& labels = d.reused.labels;
   for (const cv::Point& p : full.touch_points) {  // outside the box the mask is 0: nothing to touch
     if (!roi.contains(p)) continue;
     const cv::Point q = p - roi.tl();
@@ -733,6 +732,7 @@ FreeSpace FreeSpaceExtractor::extract(cv::InputArray imageIn) {
     // parallel form allocates in OpenCV's worker threads and frees in the
     // caller's, which ThreadSanitizer cannot follow through TBB.)
     cv::Mat& holes = d.reused.spare;
+    cv::Mat& labels = d.reused.labels;
     holes.create(mask.size(), CV_8U);
     for (int y = 0; y < mask.rows; ++y) {
       const uint8_t* k = mask.ptr<uint8_t>(y);
