@@ -46,6 +46,30 @@ double sampleMax(const std::vector<double>& v) {
 
 int metricIndex(PathMetric m) { return static_cast<int>(m); }
 
+// The length of a polyline of unit rays: the sum of its great-circle arcs.
+double sphereLength(const std::vector<cv::Vec3d>& rays) {
+  double total = 0.0;
+  for (size_t i = 1; i < rays.size(); ++i) {
+    const cv::Vec3d& a = rays[i - 1];
+    const cv::Vec3d& b = rays[i];
+    const double arc = std::atan2(cv::norm(a.cross(b)), a.dot(b));  // accurate for small angles
+    if (!std::isfinite(arc)) return INFINITY;
+    total += arc;
+  }
+  return total;
+}
+
+// The length of a polyline of floor points [m].
+double floorLength(const std::vector<cv::Vec3d>& points) {
+  double total = 0.0;
+  for (size_t i = 1; i < points.size(); ++i) {
+    const double step = cv::norm(points[i] - points[i - 1]);
+    if (!std::isfinite(step)) return INFINITY;
+    total += step;
+  }
+  return total;
+}
+
 }  // namespace
 
 // --- FreeSpaceMesh ------------------------------------------------------------
@@ -437,7 +461,6 @@ PlannedPath PathPlanner::plan(const cv::Point2d& startIn, const cv::Point2d& goa
   out.length_px = n ? out.arc_length.back() : 0.0;
   if (out.length_px > 0)
     for (double& a : out.arc_length) a /= out.length_px;
-  out.length_rad = metricLength(MetricField::sphere(cam), path);
   const bool has_floor = d.space->hasFloor();
   const FloorPlane floor = has_floor ? FloorPlane::of(cam, d.space->floorRadius()) : FloorPlane{};
   for (const cv::Point2d& p : path) {
@@ -445,7 +468,13 @@ PlannedPath PathPlanner::plan(const cv::Point2d& startIn, const cv::Point2d& goa
     out.sphere.push_back(cam.lift({p.x, p.y}, s) ? s : cv::Vec3d(kNaN, kNaN, kNaN));
     if (has_floor) out.floor.push_back(floorPoint(cam, floor, {p.x, p.y}, X) ? X : cv::Vec3d(kNaN, kNaN, kNaN));
   }
-  if (has_floor) out.length_m = metricLength(MetricField::floor(cam, floor), path);
+  // Lengths from the lifted points: the sphere's and the floor's own
+  // distances between consecutive points (the path's points are a pixel
+  // or less apart, where chord and arc agree to about 1e-6), at no metric
+  // evaluation. A point without a ray or floor point makes it infinite, as
+  // metricLength does.
+  out.length_rad = sphereLength(out.sphere);
+  if (has_floor) out.length_m = floorLength(out.floor);
 
   auto along = [&](PathMetric m, std::vector<double>& values, double& lo, double& mean) {
     values = d.space->clearanceAlong(path, m);

@@ -102,6 +102,8 @@ struct PlannedPath {
   std::vector<cv::Point2d> pixels;      ///< start to goal
   std::vector<cv::Vec3d> sphere;        ///< unit rays of the path's points
   std::vector<cv::Vec3d> floor;         ///< floor points [m]; empty without floor_height
+  /// Lengths in pixels, in radians on the sphere (the arcs between the
+  /// `sphere` rays) and in metres on the floor (between the `floor` points).
   double length_px = 0.0, length_rad = 0.0;
   double length_m = std::numeric_limits<double>::quiet_NaN();
   std::vector<double> arc_length;       ///< normalised to [0, 1] along the path (pixels)
