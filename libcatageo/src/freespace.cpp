@@ -11,6 +11,8 @@
 #include <algorithm>
 #include <chrono>
 #include <cmath>
+#include <cstdint>
+#include <cstring>
 #include <sstream>
 
 namespace catageo {
@@ -180,6 +182,29 @@ cv::Mat disc(int radius) { return cv::getStructuringElement(cv::MORPH_ELLIPSE, {
 
 namespace {
 
+// Eight bytes of a mask as one word.
+inline uint64_t word(const uint8_t* p) {
+  uint64_t w;
+  std::memcpy(&w, p, sizeof w);
+  return w;
+}
+
+// Calls f(y, x) at each nonzero pixel of an 8-bit mask, skipping eight
+// zero pixels at a time: for masks that are mostly zero.
+template <class F>
+void forEachSet(const cv::Mat& mask, F&& f) {
+  for (int y = 0; y < mask.rows; ++y) {
+    const uint8_t* m = mask.ptr<uint8_t>(y);
+    for (int x = 0; x < mask.cols; ++x) {
+      if (x + 8 <= mask.cols && word(m + x) == 0) {
+        x += 7;
+        continue;
+      }
+      if (m[x]) f(y, x);
+    }
+  }
+}
+
 // The camera scaled to a working resolution: pixel centres follow
 // cv::resize (x' = (x + 0.5) s - 0.5).
 UnifiedCamera scaledCamera(const UnifiedCamera& camera, cv::Size size) {
@@ -329,6 +354,7 @@ struct FreeSpaceExtractor::Impl {
   double anisotropy = 0.0;
   Layout full;
   cv::Rect post;                 // where the full-resolution mask is made (see extract)
+  cv::Mat on_floor;              // in that box: the mirror without the body (0/255), what may be free
   Level work;                    // the working resolution
   std::unique_ptr<Level> probe;  // the first pass's, when coarser
   detail::FloorModel model;
@@ -407,6 +433,8 @@ FreeSpaceExtractor::FreeSpaceExtractor(const UnifiedCamera& camera, const FreeSp
   d.post = cv::boundingRect(d.full.domain);
   d.post = cv::Rect(d.post.x - band, d.post.y - band, d.post.width + 2 * band, d.post.height + 2 * band) &
            cv::Rect(cv::Point(0, 0), camera.imageSize());
+  d.on_floor = d.full.domain(d.post).clone();
+  if (!d.full.body.empty()) d.on_floor.setTo(0, d.full.body(d.post));
   // The first pass only teaches the floor model how the floor looks
   // farther out: a coarser one does, while its seed ring keeps a pixel.
   const cv::Size ws = d.work.size;
@@ -682,31 +710,22 @@ FreeSpace FreeSpaceExtractor::extract(cv::InputArray imageIn) {
   const float beyond = static_cast<float>(2.0 * (d.competing ? std::min(o.max_distance, o.competing_limit) : o.max_distance));
   const Layout& full = d.full;
   const cv::Rect& roi = d.post;
-  const cv::Mat full_domain = full.domain(roi), full_body = full.body.empty() ? cv::Mat() : full.body(roi);
+  const cv::Mat full_domain = full.domain(roi);
   const cv::Mat distance = out.distance(roi), non_floor = d.competing ? out.non_floor_distance(roi) : cv::Mat();
-  // Free: within the threshold (compared in float, as cv::compare does),
-  // in the mirror, not where the non-floor front came first, not body.
+  // Free: within the threshold, not where the non-floor front came first,
+  // in the mirror, not body. In OpenCV's vectorised passes over the box
+  // (a per-pixel loop of branches took several times as long); a NaN
+  // compares false in both (an unreached pixel is not free, and the
+  // non-floor front that never came did not come first).
   cv::Mat& mask = d.reused.roi_mask;
-  mask.create(roi.size(), CV_8U);
-  const float threshold = static_cast<float>(out.threshold);
-  for (int y = 0; y < mask.rows; ++y) {
-    const float* dist = distance.ptr<float>(y);
-    const float* nf = d.competing ? non_floor.ptr<float>(y) : nullptr;
-    const uint8_t* dom = full_domain.ptr<uint8_t>(y);
-    const uint8_t* body = full_body.empty() ? nullptr : full_body.ptr<uint8_t>(y);
-    uint8_t* m = mask.ptr<uint8_t>(y);
-    for (int x = 0; x < mask.cols; ++x)
-      m[x] = dist[x] <= threshold && dom[x] && !(nf && nf[x] < dist[x]) && !(body && body[x]) ? 255 : 0;
+  cv::compare(distance, out.threshold, mask, cv::CMP_LE);
+  if (d.competing) {
+    cv::compare(non_floor, distance, d.reused.spare, cv::CMP_LT);
+    mask.setTo(0, d.reused.spare);
   }
-  // mask & domain & ~body, in place.
-  auto keepOnFloor = [&](cv::Mat& m) {
-    for (int y = 0; y < m.rows; ++y) {
-      uint8_t* k = m.ptr<uint8_t>(y);
-      const uint8_t* dom = full_domain.ptr<uint8_t>(y);
-      const uint8_t* body = full_body.empty() ? nullptr : full_body.ptr<uint8_t>(y);
-      for (int x = 0; x < m.cols; ++x) k[x] = dom[x] && !(body && body[x]) ? k[x] : 0;
-    }
-  };
+  const cv::Mat& on_floor = d.on_floor;
+  auto keepOnFloor = [&](cv::Mat& m) { cv::bitwise_and(m, on_floor, m); };
+  keepOnFloor(mask);
 
   if (o.morphology_radius > 0) {
     const cv::Mat k = disc(o.morphology_radius);
@@ -722,10 +741,7 @@ FreeSpace FreeSpaceExtractor::extract(cv::InputArray imageIn) {
     const cv::Point q = p - roi.tl();
     if (mask.at<uint8_t>(q) == 255) cv::floodFill(mask, q, cv::Scalar(128), nullptr, cv::Scalar(), cv::Scalar(), 8);
   }
-  for (int y = 0; y < mask.rows; ++y) {
-    uint8_t* m = mask.ptr<uint8_t>(y);
-    for (int x = 0; x < mask.cols; ++x) m[x] = m[x] == 128 ? 255 : 0;
-  }
+  cv::compare(mask, 128, mask, cv::CMP_EQ);
   // Fill small holes (texture, specks); the blind spot is never free.
   {
     // (Areas counted here, not by connectedComponentsWithStats: its
@@ -733,26 +749,16 @@ FreeSpace FreeSpaceExtractor::extract(cv::InputArray imageIn) {
     // caller's, which ThreadSanitizer cannot follow through TBB.)
     cv::Mat& holes = d.reused.spare;
     cv::Mat& labels = d.reused.labels;
-    holes.create(mask.size(), CV_8U);
-    for (int y = 0; y < mask.rows; ++y) {
-      const uint8_t* k = mask.ptr<uint8_t>(y);
-      const uint8_t* dom = full_domain.ptr<uint8_t>(y);
-      uint8_t* h = holes.ptr<uint8_t>(y);
-      for (int x = 0; x < mask.cols; ++x) h[x] = !k[x] && dom[x] ? 255 : 0;
-    }
+    cv::bitwise_not(mask, holes);  // in the mirror and not free
+    cv::bitwise_and(holes, full_domain, holes);
     const int m = cv::connectedComponents(holes, labels, 4, CV_32S);
+    // Only hole pixels carry a label: the rest of the box (free, outside
+    // the mirror) is skipped eight pixels at a time.
     std::vector<int> area(m, 0);
-    for (int y = 0; y < labels.rows; ++y) {
-      const int* l = labels.ptr<int>(y);
-      for (int x = 0; x < labels.cols; ++x) ++area[l[x]];
-    }
+    forEachSet(holes, [&](int y, int x) { ++area[labels.at<int>(y, x)]; });
     std::vector<uint8_t> fill(m, 0);
     for (int l = 1; l < m; ++l) fill[l] = area[l] < o.min_hole_area ? 255 : 0;
-    for (int y = 0; y < labels.rows; ++y) {
-      const int* l = labels.ptr<int>(y);
-      uint8_t* k = mask.ptr<uint8_t>(y);
-      for (int x = 0; x < labels.cols; ++x) k[x] |= fill[l[x]];
-    }
+    forEachSet(holes, [&](int y, int x) { mask.at<uint8_t>(y, x) |= fill[labels.at<int>(y, x)]; });
     keepOnFloor(mask);
   }
   if (o.margin > 0) {  // a safety margin: boundaries are uncertain by about a pixel
@@ -776,12 +782,15 @@ FreeSpace FreeSpaceExtractor::extract(cv::InputArray imageIn) {
     for (int y = 0; y < outside.rows; ++y) {
       const uint8_t* ring = outside.ptr<uint8_t>(y);
       const uint8_t* in = near.ptr<uint8_t>(y);
-      const uint8_t* dom = full_domain.ptr<uint8_t>(y);
-      const uint8_t* body = full_body.empty() ? nullptr : full_body.ptr<uint8_t>(y);
+      const uint8_t* ok = on_floor.ptr<uint8_t>(y);
       const float* fd = distance.ptr<float>(y);
       const float* nd = non_floor.ptr<float>(y);
       for (int x = 0; x < outside.cols; ++x) {
-        if (!ring[x] || in[x] || !dom[x] || (body && body[x])) continue;
+        if (x + 8 <= outside.cols && (word(ring + x) & ~word(in + x)) == 0) {  // no ring pixel among these 8
+          x += 7;
+          continue;
+        }
+        if (!ring[x] || in[x] || !ok[x]) continue;
         ++total;
         decisive += !(fd[x] < beyond) || fd[x] - nd[x] > 0.02f;
       }
