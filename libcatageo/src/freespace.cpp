@@ -306,7 +306,7 @@ cv::Rect cueBox(const cv::Mat& domain, const FreeSpaceOptions& o, double scale, 
   if (box.empty()) return all;
   const StructureTensorOptions& t = o.colour.tensor;
   const int tensor = medianAt(o, scale) / 2 + std::max(1, static_cast<int>(std::ceil(3.0 * t.gradient_sigma))) +
-                     static_cast<int>(std::ceil(4.0 * t.integration_sigma)) + 1;
+                     1 /* the central differences */ + static_cast<int>(std::ceil(4.0 * t.integration_sigma)) + 1;
   const int likelihood = static_cast<int>(std::ceil(4.0 * likelihood_sigma)) + 1;
   const int m = std::max(tensor, likelihood) + 2;
   return cv::Rect(box.x - m, box.y - m, box.width + 2 * m, box.height + 2 * m) & all;

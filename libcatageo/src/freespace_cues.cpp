@@ -155,6 +155,35 @@ void workingImage(const cv::Mat& image, cv::Size size, cv::Mat& out) {
   areaResize(image, cn, unit, out);
 }
 
+namespace {
+
+// (f(x + 1) - f(x - 1)) / 2 across and along the rows of a multi-channel
+// float image, its border reflected (f(-1) = f(0)) as cv::BORDER_REFLECT.
+void centralDifferences(const cv::Mat& f, cv::Mat& fx, cv::Mat& fy) {
+  const int n = f.channels(), w = f.cols * n;
+  fx.create(f.size(), f.type());
+  fy.create(f.size(), f.type());
+  for (int y = 0; y < f.rows; ++y) {
+    const float* up = f.ptr<float>(std::max(y - 1, 0));
+    const float* row = f.ptr<float>(y);
+    const float* down = f.ptr<float>(std::min(y + 1, f.rows - 1));
+    float* dx = fx.ptr<float>(y);
+    float* dy = fy.ptr<float>(y);
+    for (int i = 0; i < w; ++i) dy[i] = 0.5f * (down[i] - up[i]);
+    if (f.cols == 1) {
+      std::fill(dx, dx + w, 0.0f);
+      continue;
+    }
+    for (int c = 0; c < n; ++c) {
+      dx[c] = 0.5f * (row[n + c] - row[c]);
+      dx[w - n + c] = 0.5f * (row[w - n + c] - row[w - 2 * n + c]);
+    }
+    for (int i = n; i < w - n; ++i) dx[i] = 0.5f * (row[i + n] - row[i - n]);
+  }
+}
+
+}  // namespace
+
 cv::Mat edgeTensor(const cv::Mat& img, ColourMetric metric, double intensity_weight,
                    const StructureTensorOptions& o) {
   cv::Mat g, dg;
@@ -162,11 +191,25 @@ cv::Mat edgeTensor(const cv::Mat& img, ColourMetric metric, double intensity_wei
   // Filtered as one multi-channel image: the same per-channel sums as
   // channel by channel, in a third of the passes.
   const int n = img.channels();
-  cv::Mat Fx, Fy, F;
-  cv::sepFilter2D(img, Fx, CV_32F, dg, g, cv::Point(-1, -1), 0.0, cv::BORDER_REFLECT);
-  cv::sepFilter2D(img, Fy, CV_32F, g, dg, cv::Point(-1, -1), 0.0, cv::BORDER_REFLECT);
   const bool qi = metric == ColourMetric::QuasiInvariant && n == 3;
-  if (qi) cv::sepFilter2D(img, F, CV_32F, g, g, cv::Point(-1, -1), 0.0, cv::BORDER_REFLECT);
+  cv::Mat Fx, Fy, F;
+  if (o.gradient_sigma > 0.0) {
+    // The Gaussian-smoothed image, and its derivatives as its central
+    // differences (the discrete derivative of the Gaussian scale space,
+    // Lindeberg 1994): one filter pass of the image instead of three, which
+    // took most of the cues' time. The difference (-1, 0, 1) / 2 smooths
+    // too, by a variance of 1/3 (sin w = w (1 - w^2 / 6 ...)): the Gaussian
+    // gets that much less, so that the derivatives keep gradient_sigma's
+    // scale (at least 0.5 px).
+    cv::Mat gs, unused;
+    gaussianKernels(std::sqrt(std::max(0.25, o.gradient_sigma * o.gradient_sigma - 1.0 / 3.0)), gs, unused);
+    cv::sepFilter2D(img, F, CV_32F, gs, gs, cv::Point(-1, -1), 0.0, cv::BORDER_REFLECT);
+    centralDifferences(F, Fx, Fy);
+  } else {  // Sobel, as the option says
+    cv::sepFilter2D(img, Fx, CV_32F, dg, g, cv::Point(-1, -1), 0.0, cv::BORDER_REFLECT);
+    cv::sepFilter2D(img, Fy, CV_32F, g, dg, cv::Point(-1, -1), 0.0, cv::BORDER_REFLECT);
+    if (qi) cv::sepFilter2D(img, F, CV_32F, g, g, cv::Point(-1, -1), 0.0, cv::BORDER_REFLECT);
+  }
   cv::Mat t(img.size(), CV_32FC3);
   const float a2 = static_cast<float>(intensity_weight * intensity_weight);
   const float inv_sqrt3 = 1.0f / std::sqrt(3.0f);
