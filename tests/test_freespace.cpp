@@ -259,6 +259,36 @@ TEST(FreeSpace, TheCalibrationsBodyMaskKeepsTheRobotOutOfTheFreeSpace) {
   EXPECT_GT(cv::countNonZero(b.mask & seen_body), 0.25 * cv::countNonZero(seen_body));
 }
 
+TEST(FreeSpace, TheFirstPassTeachesTheFloorTheNonFloorFrontNeverReached) {
+  // A floor whose colour drifts with the distance from the robot (light
+  // falling off), walls beyond a strong edge: the non-floor front runs
+  // down the walls and stops at the edge, so it reaches none of the floor.
+  // The first pass must teach the floor model that floor too (its
+  // distance to the non-floor front is "never"): taught only the seed
+  // ring's colour, the second pass stopped at radius 147 of 200 (IoU 0.47).
+  const UnifiedCamera cam = readCalibration(kScenes + "obstacles_indoor_parabolic.yaml");
+  const CameraParameters& p = cam.parameters();
+  const double floor_radius = 200.0;
+  const cv::Vec3d near_colour(60, 140, 70), far_colour(80, 130, 65), wall(90, 90, 200);  // BGR
+  cv::Mat image(cam.imageSize(), CV_8UC3), label(cam.imageSize(), CV_8U);
+  cv::RNG rng(3);
+  for (int y = 0; y < image.rows; ++y)
+    for (int x = 0; x < image.cols; ++x) {
+      const double r = std::hypot(x - p.cx, y - p.cy);
+      const double t = std::clamp((r - p.blind_radius) / (floor_radius - p.blind_radius), 0.0, 1.0);
+      const cv::Vec3d c = r <= floor_radius ? near_colour * (1.0 - t) + far_colour * t : wall;
+      for (int k = 0; k < 3; ++k) image.at<cv::Vec3b>(y, x)[k] = cv::saturate_cast<uint8_t>(c[k] + rng.gaussian(2.0));
+      label.at<uint8_t>(y, x) = r <= floor_radius ? 255 : 0;
+    }
+  const FreeSpace fs = extractFreeSpace(image, cam);
+  const cv::Mat domain = cam.domainMask(), floor = label & domain;
+  const cv::Mat reached = fs.non_floor_distance == fs.non_floor_distance;  // not NaN
+  ASSERT_EQ(cv::countNonZero(reached & floor), 0);  // the premise
+  const double inter = cv::countNonZero(fs.mask & floor);
+  EXPECT_GT(inter / cv::countNonZero((fs.mask | label) & domain), 0.75);
+  EXPECT_GT(inter / std::max(1, cv::countNonZero(fs.mask & domain)), 0.98);
+}
+
 TEST(FreeSpace, TheEdgeMetricsBoundKeepsEveryLatticeTriangleAcute) {
   // Gc = k1 v1 v1^T + max(eps, k1 / a^2) I: lengths differ by at most
   // sqrt(1 + a^2) across directions, below 1 + sqrt(2) (where a 45-degree
