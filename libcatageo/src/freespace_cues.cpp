@@ -3,6 +3,7 @@
 
 #include <catageo/error.hpp>
 
+#include <opencv2/core/hal/intrin.hpp>
 #include <opencv2/imgproc.hpp>
 
 #include <algorithm>
@@ -231,7 +232,34 @@ cv::Mat edgeTensor(const cv::Mat& img, ColourMetric metric, double intensity_wei
       continue;
     }
     const float* f = F.ptr<float>(y);
-    for (int x = 0; x < img.cols; ++x) {
+    int x = 0;
+#if CV_SIMD128
+    // Four pixels at a time, the same operations in the same order as the
+    // loop below (bit-identical): this loop was most of the cues' time.
+    {
+      using cv::v_float32x4;
+      const v_float32x4 least = cv::v_setall_f32(1e-3f), grey = cv::v_setall_f32(inv_sqrt3),
+                        share = cv::v_setall_f32(a2);
+      float* o = out[0].val;
+      for (; x + 4 <= img.cols; x += 4) {
+        v_float32x4 bx, gx, rx, by, gy, ry, ex, ey, ez;
+        cv::v_load_deinterleave(fx + 3 * x, bx, gx, rx);
+        cv::v_load_deinterleave(fy + 3 * x, by, gy, ry);
+        cv::v_load_deinterleave(f + 3 * x, ex, ey, ez);
+        const v_float32x4 len = cv::v_sqrt(ex * ex + ey * ey + ez * ez), lit = len > least;
+        ex = cv::v_select(lit, ex / len, grey);
+        ey = cv::v_select(lit, ey / len, grey);
+        ez = cv::v_select(lit, ez / len, grey);
+        const v_float32x4 sx = bx * ex + gx * ey + rx * ez, sy = by * ex + gy * ey + ry * ez;
+        const v_float32x4 qx0 = bx - sx * ex, qx1 = gx - sx * ey, qx2 = rx - sx * ez;
+        const v_float32x4 qy0 = by - sy * ex, qy1 = gy - sy * ey, qy2 = ry - sy * ez;
+        cv::v_store_interleave(o + 3 * x, qx0 * qx0 + qx1 * qx1 + qx2 * qx2 + share * sx * sx,
+                               qx0 * qy0 + qx1 * qy1 + qx2 * qy2 + share * sx * sy,
+                               qy0 * qy0 + qy1 * qy1 + qy2 * qy2 + share * sy * sy);
+      }
+    }
+#endif
+    for (; x < img.cols; ++x) {
       const float bx = fx[3 * x], gx = fx[3 * x + 1], rx = fx[3 * x + 2];
       const float by = fy[3 * x], gy = fy[3 * x + 1], ry = fy[3 * x + 2];
       // The shadow-shading direction: the colour itself (grey where dark).
