@@ -286,14 +286,15 @@ TEST(PlanningFromTheRobot, PointsBeyondTheFloorHorizonAreSaidSo) {
 TEST(Backtracking, PureGeodesicsAcrossTheMirrorFollowTheGreatCircle) {
   // Speed 1 everywhere (min_speed 1): the path is the sphere geodesic, the
   // great circle, on both sample mirrors; the robot's footprint is free.
-  // Within a pixel on a mesh of 1.5 px edges (the error grows with the
-  // edge length: 1.2 px at 2 px, about 4 px at the default 6 px).
+  // Within a pixel on a mesh of 0.8 px edges (0.88 px measured): the error
+  // grows with the edge length, about one edge (1.07 px at 1 px, 1.6 px
+  // at 1.5 px, 2 px at 2 px, 4-5 px at the default 6 px).
   for (const char* calib : {"hyperbolic_800x600.yaml", "parabolic_800x600.yaml"}) {
     const UnifiedCamera cam = readCalibration(std::string(CATAGEO_SAMPLE_DATA) + "/calib/" + calib);
     PlanningOptions o;
     o.metric = PathMetric::Sphere;
     o.min_speed = 1.0;
-    o.mesh.max_edge = 1.5;
+    o.mesh.max_edge = 0.8;
     const PathPlanner planner(cam.domainMask(), cam, o);
     for (const auto& [s, g] : {std::pair<cv::Point2d, cv::Point2d>{{250, 300}, {550, 300}},
                                {{300, 200}, {520, 420}}, {{480, 180}, {300, 380}}}) {

@@ -283,7 +283,10 @@ TriangleMesh meshFromMask(cv::InputArray maskIn, const CdtOptions& o) {
     // "Inside" is what a Euclidean distance transform would say, tested at
     // the seeds alone: no outside pixel nearer than half an edge (the
     // image's border is not outside).
-    const double e = o.max_edge, h = e * std::sqrt(3.0) / 2.0, r = 0.5 * e;
+    // The lattice is a little finer than max_edge: the seeds' jitter below
+    // must not make any of its edges longer than max_edge, which
+    // refinement would split all over the region.
+    const double e = o.max_edge * (1.0 - 5e-3), h = e * std::sqrt(3.0) / 2.0, r = 0.5 * o.max_edge;
     std::vector<cv::Point> disc;
     for (int dy = -static_cast<int>(std::ceil(r)); dy <= static_cast<int>(std::ceil(r)); ++dy)
       for (int dx = -static_cast<int>(std::ceil(r)); dx <= static_cast<int>(std::ceil(r)); ++dx)
@@ -295,13 +298,27 @@ TriangleMesh meshFromMask(cv::InputArray maskIn, const CdtOptions& o) {
       }
       return true;
     };
+    // Each seed is moved by a thousandth of an edge at most, the same way
+    // every time: a lattice's rows are exactly collinear, and on exact
+    // collinear or cocircular points CGAL's filtered predicates fall back
+    // to exact arithmetic (a third of the seeds' insertion time).
+    auto jitter = [](uint32_t i) {
+      i ^= i >> 16;
+      i *= 0x7feb352dU;
+      i ^= i >> 15;
+      i *= 0x846ca68bU;
+      i ^= i >> 16;
+      return static_cast<double>(i) / 4294967295.0 - 0.5;  // in [-0.5, 0.5]
+    };
+    const double wiggle = 2e-3 * e;
     std::vector<Point> seeds;
     int row = 0;
+    uint32_t n = 0;
     for (double y = 0.5 * h; y < mask.rows; y += h, ++row)
-      for (double x = (row % 2) * 0.5 * e; x < mask.cols; x += e) {
+      for (double x = (row % 2) * 0.5 * e; x < mask.cols; x += e, ++n) {
         const int xi = static_cast<int>(std::lround(x)), yi = static_cast<int>(std::lround(y));
         if (xi >= mask.cols || yi >= mask.rows || !inside(xi, yi)) continue;
-        seeds.emplace_back(x, y);
+        seeds.emplace_back(x + wiggle * jitter(2 * n), y + wiggle * jitter(2 * n + 1));
       }
     cdt.insert(seeds.begin(), seeds.end());
   }

@@ -113,8 +113,10 @@ struct CdtOptions {
   /// before refinement when the area and max_edge imply more, and during
   /// refinement when it reaches the limit.
   long long max_vertices = 0;
-  /// Insert vertices on a triangular lattice of spacing max_edge inside the
-  /// region before refining: nearly the same mesh, built several times faster.
+  /// Insert vertices on a triangular lattice of spacing just under max_edge
+  /// inside the region before refining (each moved by at most a thousandth
+  /// of an edge, the same way every time): nearly the same mesh, built
+  /// several times faster.
   bool lattice_seeds = false;
 };
 
