@@ -177,6 +177,45 @@ TEST(GridEikonal, BoundarySourcesOfARegionGiveTheDistanceTransform) {
   EXPECT_TRUE(std::isnan(fm.distance().at<float>(5, 5)));  // outside the region
 }
 
+TEST(GridEikonal, ACeilingStopsTheFrontAndItGoesAroundIt) {
+  // A wall of ceiling 0 across a Euclidean plane, open through a gap: the
+  // pixels behind it are reached around its end, at the distance through
+  // the gap (|s - g| + |g - p|); a finite ceiling elsewhere cuts the front
+  // off where the distance exceeds it, and NaN is no ceiling.
+  const cv::Size size(200, 160);
+  GridFastMarching fm(GridMetric(MetricField::euclidean(), size));
+  cv::Mat ceiling(size, CV_32F, cv::Scalar(NAN));
+  for (int y = 40; y < size.height; ++y) ceiling.at<float>(y, 100) = 0.0f;  // the wall, open for y < 40
+  for (int y = 0; y < size.height; ++y)
+    for (int x = 180; x < size.width; ++x) ceiling.at<float>(y, x) = 150.0f;  // a cap on the far side
+  fm.setCeiling(ceiling);
+  fm.addSourcePixel({50, 120});
+  const FastMarchingSummary s = fm.solve();
+  const cv::Mat D = fm.distance();
+  const cv::Point2d src(50, 120), gap(100, 39);
+  for (const cv::Point p : {cv::Point(150, 120), cv::Point(130, 150), cv::Point(170, 60)}) {
+    const double through = cv::norm(gap - src) + cv::norm(cv::Point2d(p) - gap);
+    EXPECT_NEAR(D.at<float>(p), through, 0.02 * through + 1.0) << p;
+    EXPECT_GT(D.at<float>(p), cv::norm(cv::Point2d(p) - src) + 10.0) << p;  // not straight through the wall
+  }
+  for (int y = 40; y < size.height; ++y) EXPECT_TRUE(std::isnan(D.at<float>(y, 100))) << y;
+  size_t capped = 0;
+  for (int y = 0; y < size.height; ++y)
+    for (int x = 180; x < size.width; ++x) {
+      const float d = D.at<float>(y, x);
+      EXPECT_TRUE(std::isnan(d) || d <= 150.0f) << x << "," << y;
+      capped += std::isnan(d);
+    }
+  EXPECT_GT(capped, 0u);
+  EXPECT_GT(s.unreached, capped);  // the wall too
+  // Cleared: straight through again.
+  fm.setCeiling(cv::Mat());
+  fm.solve();
+  EXPECT_NEAR(fm.distance().at<float>(120, 150), 100.0, 1.5);
+  EXPECT_THROW(fm.setCeiling(cv::Mat(size, CV_64F)), InvalidArgument);
+  EXPECT_THROW(fm.setCeiling(cv::Mat(10, 10, CV_32F)), InvalidArgument);
+}
+
 TEST(GridEikonal, MaxDistanceTargetAndCallbackStopTheMarch) {
   GridFastMarching fm(GridMetric(MetricField::euclidean(), {200, 200}));
   fm.addSourcePoint({100, 100});

@@ -262,10 +262,11 @@ TEST(FreeSpace, TheCalibrationsBodyMaskKeepsTheRobotOutOfTheFreeSpace) {
 TEST(FreeSpace, TheFirstPassTeachesTheFloorTheNonFloorFrontNeverReached) {
   // A floor whose colour drifts with the distance from the robot (light
   // falling off), walls beyond a strong edge: the non-floor front runs
-  // down the walls and stops at the edge, so it reaches none of the floor.
-  // The first pass must teach the floor model that floor too (its
-  // distance to the non-floor front is "never"): taught only the seed
-  // ring's colour, the second pass stopped at radius 147 of 200 (IoU 0.47).
+  // down the walls and stops at the edge, so it comes first nowhere on the
+  // floor. The first pass must teach the floor model that floor too (the
+  // non-floor front never reached it, or stopped where the floor front
+  // was clearly first): taught only the seed ring's colour, the second
+  // pass stopped at radius 147 of 200 (IoU 0.47).
   const UnifiedCamera cam = readCalibration(kScenes + "obstacles_indoor_parabolic.yaml");
   const CameraParameters& p = cam.parameters();
   const double floor_radius = 200.0;
@@ -282,8 +283,8 @@ TEST(FreeSpace, TheFirstPassTeachesTheFloorTheNonFloorFrontNeverReached) {
     }
   const FreeSpace fs = extractFreeSpace(image, cam);
   const cv::Mat domain = cam.domainMask(), floor = label & domain;
-  const cv::Mat reached = fs.non_floor_distance == fs.non_floor_distance;  // not NaN
-  ASSERT_EQ(cv::countNonZero(reached & floor), 0);  // the premise
+  const cv::Mat first = fs.non_floor_distance <= fs.distance + 0.25 * FreeSpaceOptions{}.competing_limit;
+  ASSERT_EQ(cv::countNonZero(first & floor), 0);  // the premise: nowhere near first on the floor
   const double inter = cv::countNonZero(fs.mask & floor);
   EXPECT_GT(inter / cv::countNonZero((fs.mask | label) & domain), 0.75);
   EXPECT_GT(inter / std::max(1, cv::countNonZero(fs.mask & domain)), 0.98);

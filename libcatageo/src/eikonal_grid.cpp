@@ -228,6 +228,7 @@ struct GridFastMarchingData {
   std::vector<uint8_t> marchable; // kFar inside metric domain ∩ region, else kOutside
   std::vector<float> inv_w2;      // 1 / W^2 per padded pixel; empty = no speed
   std::vector<float> scaled;      // G / W^2, made at solve() when inv_w2 changed
+  std::vector<float> ceiling;     // per padded pixel (+inf: none); empty = none
   bool scaled_dirty = true;
   cv::Mat region;                 // CV_8U or empty
   VertexHeap<float> heap;
@@ -421,6 +422,7 @@ void GridFastMarching::setMetric(const GridMetric& metric) {
     d.is_vertex_source.assign(n, 0);
     d.heap.reset(n);
     d.inv_w2.clear();
+    d.ceiling.clear();
     d.region.release();
   }
   d.resetMarchable();
@@ -460,6 +462,24 @@ void GridFastMarching::setSpeed(cv::InputArray speedIn) {
     }
   d.scaled_dirty = true;
   d.solved = false;
+}
+
+void GridFastMarching::setCeiling(cv::InputArray ceilingIn) {
+  GridFastMarchingData& d = *d_;
+  const cv::Mat c = ceilingIn.getMat();
+  d.solved = false;
+  if (c.empty()) {
+    d.ceiling.clear();
+    return;
+  }
+  if (c.type() != CV_32F || c.size() != size())
+    throw InvalidArgument("grid fast marching: the ceiling must be CV_32F, one channel, the image's size");
+  d.ceiling.assign(d.m->padded(), INFINITY);
+  for (int y = 0; y < c.rows; ++y) {
+    const float* row = c.ptr<float>(y);
+    float* out = &d.ceiling[d.m->index(0, y)];
+    for (int x = 0; x < c.cols; ++x) out[x] = row[x] == row[x] ? row[x] : INFINITY;  // NaN: none
+  }
 }
 
 void GridFastMarching::setRegion(cv::InputArray regionIn) {
@@ -661,11 +681,13 @@ FastMarchingSummary GridFastMarching::solve(const FastMarchingOptions& options) 
   const uint8_t* OB = m.obtuse.data();
   const uint8_t* HF = m.has_far.data();
   const float max_distance = static_cast<float>(std::min<double>(options.max_distance, 3.0e38));
+  const float* CE = d.ceiling.empty() ? nullptr : d.ceiling.data();
 
   // Lowers x's tentative distance to cand.
   auto improve = [&](int x, double cand) {
     const float c = static_cast<float>(cand);
     if (!(c < INFINITY)) return;  // no finite update (or a pixel of zero speed)
+    if (CE && !(c <= CE[x])) return;  // above its ceiling: never reached
     if (S[x] == kFar || c < D[x]) {
       D[x] = c;
       S[x] = kTrial;
@@ -861,7 +883,7 @@ double GridFastMarching::distanceAt(const cv::Point2d& p) const {
 size_t GridFastMarching::memoryBytes() const noexcept {
   const GridFastMarchingData& d = *d_;
   return d.dist.capacity() * sizeof(float) + d.state.capacity() + d.marchable.capacity() +
-         (d.inv_w2.capacity() + d.scaled.capacity()) * sizeof(float) + d.is_vertex_source.capacity() + d.heap.capacityBytes() +
+         (d.inv_w2.capacity() + d.scaled.capacity() + d.ceiling.capacity()) * sizeof(float) + d.is_vertex_source.capacity() + d.heap.capacityBytes() +
          d.sources.capacity() * sizeof(d.sources[0]) + (d.vertex_sources.capacity() + d.zero_sources.capacity()) * sizeof(int32_t) +
          d.region.total();
 }

@@ -370,6 +370,7 @@ struct FreeSpaceExtractor::Impl {
     cv::Mat roi_mask, labels, spare, near;
     Cues work, probe;  // each level's
     cv::Mat metric, non_floor_cost, probe_distance, probe_non_floor, work_distance, work_non_floor;
+    cv::Mat ceiling, stopped, floor_reached;  // the non-floor front's
   } reused;
 
   Impl(const UnifiedCamera& c, const FreeSpaceOptions& o, cv::Size ws)
@@ -527,8 +528,17 @@ FreeSpace FreeSpaceExtractor::extract(cv::InputArray imageIn) {
 
   // The non-floor front, from what is never floor, in the edges alone: it
   // flows down walls and through everything not separated from them by an
-  // edge, and stops at edges, where it meets the floor front.
-  auto nonFloorFront = [&](Level& lv, const Cues& c, const cv::Mat& seeds, cv::Mat& distance, double limit) {
+  // edge, and stops at edges, where it meets the floor front. It runs after
+  // the floor front and stops where that came clearly first: by a third of
+  // the limit, more than any comparison of the two asks for (a quarter of
+  // the limit makes the first pass's clear win). Such a pixel keeps that
+  // bound, the floor's distance plus the margin, a value below its own: the
+  // full-resolution comparison interpolates it as it would the real one, on
+  // the safe side. (It marched over the floor too before: 18-41 % of its
+  // pixels on the samples.)
+  const float clear_margin = static_cast<float>(o.competing_limit / 3.0);
+  auto nonFloorFront = [&](Level& lv, const Cues& c, const cv::Mat& seeds, cv::Mat& distance, double limit,
+                           const cv::Mat& floor_distance) {
     cv::Mat cost;  // what looks like floor slows it down
     if (!c.likelihood.empty() && o.non_floor_appearance > 0.0) {
       cv::pow(c.likelihood * (static_cast<float>(o.non_floor_appearance) * c.lambda), 2.0, d.reused.non_floor_cost);
@@ -542,8 +552,21 @@ FreeSpace FreeSpaceExtractor::extract(cv::InputArray imageIn) {
     // there too, and wins whatever the non-floor front reaches later.
     FastMarchingOptions no;
     no.max_distance = limit;
+    cv::Mat& ceiling = d.reused.ceiling;
+    cv::add(floor_distance, clear_margin, ceiling);  // NaN (floor not reached): no ceiling
+    lv.solver->setCeiling(ceiling);
     lv.solver->solve(no);
+    lv.solver->setCeiling(cv::Mat());  // the solver's next front is a floor front
     lv.solver->distance().copyTo(distance);
+    // Where the ceiling stopped it (not reached, the floor reached): the
+    // bound. NaN is found with CMP_EQ, false on NaN (OpenCV 4.6's CMP_NE
+    // is false on NaN too in its vectorised path).
+    cv::Mat &stopped = d.reused.stopped, &floor_reached = d.reused.floor_reached;
+    cv::compare(distance, distance, stopped, cv::CMP_EQ);
+    cv::bitwise_not(stopped, stopped);
+    cv::compare(floor_distance, floor_distance, floor_reached, cv::CMP_EQ);
+    cv::bitwise_and(stopped, floor_reached, stopped);
+    ceiling.copyTo(distance, stopped);
   };
   // The floor front. The body is passable (the floor goes on beneath the
   // robot): no cost inside it, and no edge where its own outline is. With
@@ -606,8 +629,8 @@ FreeSpace FreeSpaceExtractor::extract(cv::InputArray imageIn) {
   };
   const double limit = std::min(o.max_distance, o.competing_limit);  // the non-floor front's
   if (d.appearance <= 0.0) {  // one pass, on the image's edges alone
-    if (d.competing) nonFloorFront(d.work, wc, w.above_horizon, d.reused.work_non_floor, limit);
     floorFront(d.work, wc, d.reused.work_distance, out.threshold);
+    if (d.competing) nonFloorFront(d.work, wc, w.above_horizon, d.reused.work_non_floor, limit, d.reused.work_distance);
   } else {
     // A first pass, coarser when there is a probe level: the floor it
     // finds, well inside its threshold and won against the non-floor front,
@@ -644,10 +667,10 @@ FreeSpace FreeSpaceExtractor::extract(cv::InputArray imageIn) {
     double threshold = 0.0;
     const double known = o.threshold > 0.0 ? o.threshold : d.competing ? limit : 0.0;  // before the front
     const double slack = 0.01 * o.competing_limit;  // over float rounding
+    floorFront(lv, c, distance, threshold, known > 0.0 ? 0.5 * known + slack : INFINITY);
     if (d.competing)
       nonFloorFront(lv, c, lv.layout.above_horizon, non_floor,
-                    std::min(limit, 0.5 * known + 0.25 * o.competing_limit + slack));
-    floorFront(lv, c, distance, threshold, known > 0.0 ? 0.5 * known + slack : INFINITY);
+                    std::min(limit, 0.5 * known + 0.25 * o.competing_limit + slack), distance);
     cv::Mat first = (distance <= 0.5 * threshold) & lv.layout.domain;
     if (d.competing) {  // won clearly: by more than a quarter of the limit
       cv::patchNaNs(non_floor, 1e6);  // not reached (OpenCV 4.6: NaN != NaN is false for most pixels)
@@ -662,12 +685,14 @@ FreeSpace FreeSpaceExtractor::extract(cv::InputArray imageIn) {
     d.model.refit(wc.img, first);
     appearanceCosts(d.work, wc);
     out.floor_likelihood = wc.likelihood;
+    cv::Mat unlike;
     if (d.competing) {
-      cv::Mat unlike = (wc.likelihood < static_cast<float>(o.non_floor_likelihood)) & w.non_floor_region;
+      unlike = (wc.likelihood < static_cast<float>(o.non_floor_likelihood)) & w.non_floor_region;
       cv::erode(unlike, unlike, disc(2));
-      nonFloorFront(d.work, wc, w.above_horizon | unlike, d.reused.work_non_floor, limit);
     }
     floorFront(d.work, wc, d.reused.work_distance, out.threshold);
+    if (d.competing)
+      nonFloorFront(d.work, wc, w.above_horizon | unlike, d.reused.work_non_floor, limit, d.reused.work_distance);
   }
   out.distance = d.reused.work_distance;
   if (d.competing) out.non_floor_distance = d.reused.work_non_floor;

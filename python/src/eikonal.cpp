@@ -376,6 +376,18 @@ void bindEikonal(py::module_& m) {
           "A speed W per pixel (H x W float32 or float64, > 0 where used; None = 1): the next\n"
           "solves march in G / W^2.")
       .def(
+          "set_ceiling",
+          [](GridSolver& s, ArrayLike ceiling) {
+            const MatArg c = optionalMatArg(ceiling, "ceiling", speedSpec());
+            cv::Mat c32;
+            if (!c.mat.empty()) c.mat.convertTo(c32, CV_32F);
+            locked(s, [&](GridFastMarching& fm) { fm.setCeiling(c32); });
+          },
+          py::arg("ceiling"),
+          "A ceiling per pixel (H x W float32 or float64; NaN or inf = none; None = none at all):\n"
+          "a pixel whose distance would exceed it is left unreached, and the front does not pass\n"
+          "through it.")
+      .def(
           "set_region",
           [](GridSolver& s, ArrayLike region) {
             const MatArg r = optionalMatArg(region, "region", maskSpec());

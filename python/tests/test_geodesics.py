@@ -186,6 +186,18 @@ def test_lattice_fast_marching_measures_straight_lines_in_a_constant_metric():
     fm.set_speed(np.full((100, 120), 2.0, np.float32))
     fm.solve()
     np.testing.assert_allclose(fm.distance(), D1 / 2, rtol=1e-6)
+    # A ceiling: a wall of 0 across the plane, no way round it; NaN is none.
+    fm.set_speed(None)
+    ceiling = np.full((100, 120), np.nan)
+    ceiling[:, 80] = 0.0
+    fm.set_ceiling(ceiling)
+    fm.solve()
+    D2 = fm.distance()
+    assert np.isnan(D2[:, 80:]).all()
+    np.testing.assert_allclose(D2[:, :80], D1[:, :80], rtol=1e-6)
+    fm.set_ceiling(None)
+    fm.solve()
+    np.testing.assert_allclose(fm.distance(), D1, rtol=1e-6)
     samples = metric.samples()
     assert samples.shape == (100, 120, 3)
     np.testing.assert_allclose(samples[5, 5], [4.0, 1.0, 2.0])

@@ -232,6 +232,12 @@ class CATAGEO_EXPORT GridFastMarching {
   /// Restricts the next solves to region != 0 (CV_8U), within the metric's
   /// domain. Empty = the whole domain.
   void setRegion(cv::InputArray region);
+  /// A ceiling per pixel (CV_32F): a pixel whose distance would exceed its
+  /// ceiling is left unreached, and the front does not pass through it.
+  /// NaN or +inf: no ceiling there; empty = none. For a front that matters
+  /// only where it comes before another one (free space's non-floor front
+  /// stops where the floor front came clearly first). Kept until set again.
+  void setCeiling(cv::InputArray ceiling);
 
   /// Removes all sources and the last solution.
   void clearSources();

@@ -140,7 +140,10 @@ struct FreeSpace {
   std::vector<std::string> warnings;
   /// The floor likelihood in [0, 1] (CV_32F), when the appearance model is on.
   cv::Mat floor_likelihood;
-  /// The non-floor front's distance (CV_32F, NaN where not computed), when on.
+  /// The non-floor front's distance (CV_32F, NaN where not computed), when
+  /// on. Where the floor front came first by more than competing_limit / 3,
+  /// the non-floor front stopped: there it holds that bound (the floor's
+  /// distance + competing_limit / 3), below its own distance.
   cv::Mat non_floor_distance;
   /// Seed-ring pixels used / dropped as not floor-like.
   size_t seeds_used = 0, seeds_dropped = 0;
