@@ -534,8 +534,8 @@ FreeSpace FreeSpaceExtractor::extract(cv::InputArray imageIn) {
   // the limit makes the first pass's clear win). Such a pixel keeps that
   // bound, the floor's distance plus the margin, a value below its own: the
   // full-resolution comparison interpolates it as it would the real one, on
-  // the safe side. (It marched over the floor too before: 18-41 % of its
-  // pixels on the samples.)
+  // the safe side. (Without the ceiling it marched over the floor too; the
+  // ceiling spares 18 % and 41 % of its pixels on the corridor and hall.)
   const float clear_margin = static_cast<float>(o.competing_limit / 3.0);
   auto nonFloorFront = [&](Level& lv, const Cues& c, const cv::Mat& seeds, cv::Mat& distance, double limit,
                            const cv::Mat& floor_distance) {
