@@ -236,7 +236,8 @@ class CATAGEO_EXPORT GridFastMarching {
   /// ceiling is left unreached, and the front does not pass through it.
   /// NaN or +inf: no ceiling there; empty = none. For a front that matters
   /// only where it comes before another one (free space's non-floor front
-  /// stops where the floor front came clearly first). Kept until set again.
+  /// stops where the floor front came clearly first). Sources keep their
+  /// distances. Kept until set again.
   void setCeiling(cv::InputArray ceiling);
 
   /// Removes all sources and the last solution.
