@@ -242,18 +242,25 @@ struct GridFastMarchingData {
 
   void resetMarchable() {
     marchable.assign(m->padded(), kOutside);
-    marchable_count = 0;
-    const bool restricted = !region.empty();
-    for (int y = 0; y < m->height; ++y) {
-      const uint8_t* r = restricted ? region.ptr<uint8_t>(y) : nullptr;
-      for (int x = 0; x < m->width; ++x) {
-        const int i = m->index(x, y);
-        if (m->defined[i] && (!r || r[x])) {
-          marchable[i] = kFar;
-          ++marchable_count;
+    size_t count = 0;
+    for (int y = 0; y < m->height; ++y) {  // a row at a time, without a branch per pixel
+      const uint8_t* def = &m->defined[m->index(0, y)];
+      uint8_t* out = &marchable[m->index(0, y)];
+      if (region.empty()) {
+        for (int x = 0; x < m->width; ++x) {
+          out[x] = def[x] ? kFar : kOutside;
+          count += def[x] != 0;
+        }
+      } else {
+        const uint8_t* r = region.ptr<uint8_t>(y);
+        for (int x = 0; x < m->width; ++x) {
+          const bool in = def[x] && r[x];
+          out[x] = in ? kFar : kOutside;
+          count += in;
         }
       }
     }
+    marchable_count = count;
   }
 };
 
@@ -484,6 +491,10 @@ void GridFastMarching::setCeiling(cv::InputArray ceilingIn) {
 
 void GridFastMarching::setRegion(cv::InputArray regionIn) {
   GridFastMarchingData& d = *d_;
+  if (regionIn.empty() && d.region.empty()) {  // no change: the pixels marchable stay
+    d.solved = false;
+    return;
+  }
   d.region = checkedDomain(regionIn, size(), "grid fast marching region").clone();
   d.resetMarchable();
   d.solved = false;

@@ -329,12 +329,14 @@ struct Level {
       : size(s), scale(static_cast<double>(s.width) / full.imageSize().width), camera(scaledCamera(full, s)),
         layout(camera, o, scale), cues(cueBox(layout.domain, o, scale, likelihood_sigma)) {}
 
+  // The metric is a front's own (rewritten for each), so its domain is
+  // where the front may go: region (within the mirror) or the mirror.
   void marchInto(const cv::Mat& metric, const cv::Mat& region) {
+    const cv::Mat& where = region.empty() ? layout.domain : region;
     if (!solver)
-      solver = std::make_unique<GridFastMarching>(GridMetric::fromSamples(metric, layout.domain));
+      solver = std::make_unique<GridFastMarching>(GridMetric::fromSamples(metric, where));
     else
-      solver->setMetricSamples(metric, layout.domain);
-    solver->setRegion(region);
+      solver->setMetricSamples(metric, where);
   }
 };
 
