@@ -198,7 +198,7 @@ cv::Mat edgeTensor(const cv::Mat& img, ColourMetric metric, double intensity_wei
     // The Gaussian-smoothed image, and its derivatives as its central
     // differences (the discrete derivative of the Gaussian scale space,
     // Lindeberg 1994): one filter pass of the image instead of three (they
-    // were 40 % of the tensor's time). The difference (-1, 0, 1) / 2 smooths
+    // were 45 % of the tensor's perf samples). The difference (-1, 0, 1) / 2 smooths
     // too, by a variance of 1/3 (sin w = w (1 - w^2 / 6 ...)): the Gaussian
     // gets that much less, so that the derivatives keep gradient_sigma's
     // scale (at least 0.5 px).
@@ -235,7 +235,7 @@ cv::Mat edgeTensor(const cv::Mat& img, ColourMetric metric, double intensity_wei
     int x = 0;
 #if CV_SIMD128
     // Four pixels at a time, the same operations in the same order as the
-    // loop below (bit-identical): this loop was half the tensor's time.
+    // loop below (bit-identical): this loop was 45 % of the tensor's perf samples.
     {
       using cv::v_float32x4;
       const v_float32x4 least = cv::v_setall_f32(1e-3f), grey = cv::v_setall_f32(inv_sqrt3),
