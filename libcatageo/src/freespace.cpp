@@ -675,7 +675,8 @@ FreeSpace FreeSpaceExtractor::extract(cv::InputArray imageIn) {
                     std::min(limit, 0.5 * known + 0.25 * o.competing_limit + slack), distance);
     cv::Mat first = (distance <= 0.5 * threshold) & lv.layout.domain;
     if (d.competing) {  // won clearly: by more than a quarter of the limit
-      cv::patchNaNs(non_floor, 1e6);  // not reached (OpenCV 4.6: NaN != NaN is false for most pixels)
+      // (The non-floor map is finite wherever the floor front reached: its
+      // distance, or the ceiling's bound, a third of the limit beyond.)
       first &= (non_floor - distance) > static_cast<float>(0.25 * o.competing_limit);
       first &= lv.layout.non_floor_region;  // never the body: the model learns the floor
     }
