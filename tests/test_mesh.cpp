@@ -105,6 +105,29 @@ TEST(CdtMesh, RegionAreaAndQuality) {
   }
 }
 
+// The mesher hands TriangleMesh CGAL's own adjacency; the public
+// constructor finds the neighbours from the triangles alone. They agree
+// on regions with holes, several components, pinches (8-connected
+// corners) and lattice seeds.
+TEST(CdtMesh, TheTriangulationsAdjacencyIsTheMeshsTopology) {
+  cv::Mat pinched(120, 160, CV_8U, cv::Scalar(0));
+  cv::rectangle(pinched, cv::Rect(10, 10, 40, 40), cv::Scalar(255), -1);
+  cv::rectangle(pinched, cv::Rect(50, 50, 40, 40), cv::Scalar(255), -1);  // touches the first at a corner
+  cv::circle(pinched, {130, 60}, 20, cv::Scalar(255), -1);                 // a component of its own
+  CdtOptions seeded{1.0, 6.0};
+  seeded.lattice_seeds = true;
+  for (const auto& [mask, options] : {std::pair{discWithHole(), CdtOptions{1.0, 8.0}}, std::pair{discWithHole(), seeded},
+                                      std::pair{pinched, CdtOptions{0.5, 5.0}}}) {
+    const TriangleMesh m = meshFromMask(mask, options);
+    const TriangleMesh searched(m.vertices(), m.triangles());
+    ASSERT_EQ(searched.triangles(), m.triangles());  // already counter-clockwise: none flipped
+    for (int t = 0; t < static_cast<int>(m.triangleCount()); ++t)
+      for (int e = 0; e < 3; ++e) ASSERT_EQ(m.neighbour(t, e), searched.neighbour(t, e)) << t << " " << e;
+    for (int v = 0; v < static_cast<int>(m.vertexCount()); ++v)
+      ASSERT_EQ(m.isBoundaryVertex(v), searched.isBoundaryVertex(v)) << v;
+  }
+}
+
 TEST(CdtMesh, SizeCanFollowAMetric) {
   const cv::Mat mask = discWithHole();
   // A metric twice as long in x: edges along x get half as long.

@@ -3,6 +3,7 @@
 #include <catageo/mesh.hpp>
 
 #include "limits.hpp"
+#include "mesh_access.hpp"
 
 #include <algorithm>
 #include <cmath>
@@ -68,10 +69,15 @@ void TriangleMesh::buildTopology() {
   for (int i = 0; i < nt; ++i)
     for (int k = 0; k < 3; ++k) incident_[fill[triangles_[i][k]]++] = i;
 
+  boundary_.assign(nv, 0);
+  if (neighbours_.size() == 3 * static_cast<size_t>(nt)) {  // given with the triangles
+    for (int i = 0; i < 3 * nt; ++i)
+      if (neighbours_[i] < 0) boundary_[triangles_[i / 3][i % 3]] = boundary_[triangles_[i / 3][(i % 3 + 1) % 3]] = 1;
+    return;
+  }
   // The neighbour across edge (a, b): the other triangle incident to a that
   // also holds b. Vertex degrees are small, so this is linear in practice.
   neighbours_.assign(3 * nt, -1);
-  boundary_.assign(nv, 0);
   for (int i = 0; i < nt; ++i) {
     for (int e = 0; e < 3; ++e) {
       const int a = triangles_[i][e], b = triangles_[i][(e + 1) % 3];
@@ -90,6 +96,25 @@ void TriangleMesh::buildTopology() {
     }
   }
 }
+
+namespace detail {
+
+TriangleMesh TriangleMeshAccess::fromTriangulation(std::vector<cv::Point2d> vertices, std::vector<cv::Vec3i> triangles,
+                                                   std::vector<int> neighbours) {
+  bool counter_clockwise = neighbours.size() == 3 * triangles.size();
+  for (size_t i = 0; i < triangles.size() && counter_clockwise; ++i)
+    counter_clockwise = cross(vertices[triangles[i][0]], vertices[triangles[i][1]], vertices[triangles[i][2]]) > 0.0;
+  if (!counter_clockwise) return TriangleMesh(std::move(vertices), std::move(triangles));
+  TriangleMesh m;
+  m.vertices_ = std::move(vertices);
+  m.triangles_ = std::move(triangles);
+  m.neighbours_ = std::move(neighbours);
+  m.buildTopology();
+  m.buildLocator();
+  return m;
+}
+
+}  // namespace detail
 
 void TriangleMesh::buildLocator() {
   bucket_offset_.clear();

@@ -5,23 +5,31 @@
 #include <catageo/error.hpp>
 #include <catageo/mesh.hpp>
 
+#include "mesh_access.hpp"
+
 #include <CGAL/Constrained_Delaunay_triangulation_2.h>
 #include <CGAL/Delaunay_mesh_face_base_2.h>
 #include <CGAL/Delaunay_mesh_size_criteria_2.h>
 #include <CGAL/Delaunay_mesher_2.h>
 #include <CGAL/Exact_predicates_inexact_constructions_kernel.h>
+#include <CGAL/Triangulation_face_base_with_info_2.h>
+#include <CGAL/Triangulation_vertex_base_with_info_2.h>
 #include <opencv2/imgproc.hpp>
 
 #include <cmath>
 #include <queue>
-#include <unordered_map>
 
 namespace catageo {
 namespace {
 
 using Kernel = CGAL::Exact_predicates_inexact_constructions_kernel;
-using Vb = CGAL::Triangulation_vertex_base_2<Kernel>;
-using Fb = CGAL::Delaunay_mesh_face_base_2<Kernel>;
+// An int on each vertex and face: the mesh's index, and while marking the
+// domain a face's depth (no hash map of handles).
+using Vb = CGAL::Triangulation_vertex_base_with_info_2<int, Kernel>;
+using Fb = CGAL::Delaunay_mesh_face_base_2<
+    Kernel, CGAL::Constrained_Delaunay_triangulation_face_base_2<
+                Kernel, CGAL::Constrained_triangulation_face_base_2<
+                            Kernel, CGAL::Triangulation_face_base_with_info_2<int, Kernel>>>>;
 using Tds = CGAL::Triangulation_data_structure_2<Vb, Fb>;
 // Exact_predicates_tag: simplified boundaries may touch or cross; CGAL
 // splits such constraints at their (approximate) intersection.
@@ -85,12 +93,15 @@ class MetricSizeCriteria : public CGAL::Delaunay_mesh_size_criteria_2<CDT> {
 
 // Faces inside the region: an odd number of constraints crossed from the
 // infinite face (outer boundaries and holes alternate).
+// A face's info is its depth once reached, -1 before.
 void markDomain(CDT& cdt) {
-  for (auto f = cdt.all_faces_begin(); f != cdt.all_faces_end(); ++f) f->set_in_domain(false);
-  std::unordered_map<CDT::Face_handle, int> level;
+  for (auto f = cdt.all_faces_begin(); f != cdt.all_faces_end(); ++f) {
+    f->set_in_domain(false);
+    f->info() = -1;
+  }
   std::queue<CDT::Face_handle> frontier, next;
   frontier.push(cdt.infinite_face());
-  level[cdt.infinite_face()] = 0;
+  cdt.infinite_face()->info() = 0;
   int depth = 0;
   while (!frontier.empty()) {
     while (!frontier.empty()) {
@@ -99,11 +110,11 @@ void markDomain(CDT& cdt) {
       f->set_in_domain(depth % 2 == 1);
       for (int i = 0; i < 3; ++i) {
         const CDT::Face_handle n = f->neighbor(i);
-        if (level.count(n)) continue;
+        if (n->info() >= 0) continue;
         if (cdt.is_constrained(CDT::Edge(f, i))) {
           next.push(n);
         } else {
-          level[n] = depth;
+          n->info() = depth;
           frontier.push(n);
         }
       }
@@ -112,8 +123,8 @@ void markDomain(CDT& cdt) {
     while (!next.empty()) {
       const CDT::Face_handle n = next.front();
       next.pop();
-      if (level.count(n)) continue;
-      level[n] = depth;
+      if (n->info() >= 0) continue;
+      n->info() = depth;
       frontier.push(n);
     }
   }
@@ -180,25 +191,35 @@ TriangleMesh refineAndExtract(CDT& cdt, const CdtOptions& o) {
     Mesher mesher(cdt, CGAL::Delaunay_mesh_size_criteria_2<CDT>(o.shape_bound, o.max_edge));
     refine(mesher, cdt, o);
   }
-  std::unordered_map<CDT::Vertex_handle, int> index;
+  // Vertices numbered as the in-domain faces first reach them, faces in
+  // their order; a face's info becomes its index (-1 out of the domain),
+  // so that CGAL's adjacency gives the mesh's neighbours.
+  for (auto v = cdt.finite_vertices_begin(); v != cdt.finite_vertices_end(); ++v) v->info() = -1;
   std::vector<cv::Point2d> vertices;
   std::vector<cv::Vec3i> triangles;
+  for (auto f = cdt.all_faces_begin(); f != cdt.all_faces_end(); ++f) f->info() = -1;
   for (auto f = cdt.finite_faces_begin(); f != cdt.finite_faces_end(); ++f) {
     if (!f->is_in_domain()) continue;
+    f->info() = static_cast<int>(triangles.size());
     cv::Vec3i t;
     for (int k = 0; k < 3; ++k) {
       const CDT::Vertex_handle v = f->vertex(k);
-      auto it = index.find(v);
-      if (it == index.end()) {
-        it = index.emplace(v, static_cast<int>(vertices.size())).first;
+      if (v->info() < 0) {
+        v->info() = static_cast<int>(vertices.size());
         vertices.emplace_back(v->point().x(), v->point().y());
       }
-      t[k] = it->second;
+      t[k] = v->info();
     }
     triangles.push_back(t);
   }
   if (triangles.empty()) throw DataError("mask", "", "the region has no area to mesh");
-  return TriangleMesh(std::move(vertices), std::move(triangles));
+  // Edge e of a triangle, (t[e], t[e + 1]), is opposite its vertex e + 2.
+  std::vector<int> neighbours(3 * triangles.size(), -1);
+  for (auto f = cdt.finite_faces_begin(); f != cdt.finite_faces_end(); ++f) {
+    if (f->info() < 0) continue;
+    for (int e = 0; e < 3; ++e) neighbours[3 * f->info() + e] = f->neighbor((e + 2) % 3)->info();
+  }
+  return detail::TriangleMeshAccess::fromTriangulation(std::move(vertices), std::move(triangles), std::move(neighbours));
 }
 
 std::vector<cv::Point2d> circle(cv::Point2d c, double r, double sag) {

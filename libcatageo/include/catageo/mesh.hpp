@@ -20,6 +20,10 @@
 
 namespace catageo {
 
+namespace detail {
+struct TriangleMeshAccess;  // the mesher's way in (src/mesh.cpp)
+}
+
 /// Where a point falls in a mesh: a triangle and barycentric weights.
 struct MeshLocation {
   int triangle = -1;                ///< -1 outside the mesh
@@ -76,6 +80,7 @@ class CATAGEO_EXPORT TriangleMesh {
   double area(int t) const;
 
  private:
+  friend struct detail::TriangleMeshAccess;
   void buildTopology();
   void buildLocator();
 
