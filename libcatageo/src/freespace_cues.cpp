@@ -73,11 +73,30 @@ std::vector<AreaTap> areaTaps(int ssize, int dsize) {
 void areaResize(const cv::Mat& src, int cn, double unit, cv::Mat& dst) {
   const int cn_in = src.channels(), n = src.cols * cn_in;
   const std::vector<AreaTap> xt = areaTaps(src.cols, dst.cols), yt = areaTaps(src.rows, dst.rows);
-  cv::Mat source_row(1, n, CV_32F), row(1, n, CV_32F);
+  // The columns' taps as `per` of each destination pixel, the missing ones
+  // padded with a zero weight on a zero pixel past the row's end (adding
+  // 0 leaves a sum as it is): a loop of the same length for every pixel,
+  // whose branch is always predicted (with 2 or 3 taps by turns it missed
+  // about once a pixel, and the adds went from tap to tap through memory).
+  int per = 0;
+  for (size_t k = 0, first = 0; k <= xt.size(); ++k)
+    if (k == xt.size() || xt[k].d != xt[first].d) {
+      per = std::max(per, static_cast<int>(k - first));
+      first = k;
+    }
+  std::vector<int> at(static_cast<size_t>(dst.cols) * per, n);
+  std::vector<float> weight(at.size(), 0.0f);
+  for (size_t k = 0, j = 0; k < xt.size(); ++k) {
+    j = k > 0 && xt[k].d == xt[k - 1].d ? j + 1 : static_cast<size_t>(xt[k].d) * per;
+    at[j] = cn_in * xt[k].s;
+    weight[j] = xt[k].w;
+  }
+  cv::Mat source_row(1, n, CV_32F), buffer(1, n + cn_in, CV_32F, cv::Scalar(0.0f));
+  cv::Mat row = buffer.colRange(0, n);
   int converted = -1;
   size_t j = 0;
   for (int dy = 0; dy < dst.rows; ++dy) {
-    row.setTo(0.0f);
+    std::fill(row.ptr<float>(), row.ptr<float>() + n, 0.0f);
     for (; j < yt.size() && yt[j].d == dy; ++j) {
       if (yt[j].s != converted) {
         src.row(yt[j].s).reshape(1, 1).convertTo(source_row, CV_32F, unit);
@@ -85,19 +104,31 @@ void areaResize(const cv::Mat& src, int cn, double unit, cv::Mat& dst) {
       }
       cv::scaleAdd(source_row, yt[j].w, row, row);
     }
+    // Each destination pixel's taps summed in registers, in their order:
+    // the same sums as adding into it tap by tap.
     float* D = dst.ptr<float>(dy);
-    std::fill(D, D + dst.cols * cn, 0.0f);
-    const float* r = row.ptr<float>();
+    const float* r = buffer.ptr<float>();
+    const int* a = at.data();
+    const float* w = weight.data();
     if (cn == 3) {
-      for (const AreaTap& t : xt) {
-        const float* p = r + cn_in * t.s;
-        float* q = D + 3 * t.d;
-        q[0] += t.w * p[0];
-        q[1] += t.w * p[1];
-        q[2] += t.w * p[2];
+      for (int d = 0; d < dst.cols; ++d, a += per, w += per) {
+        float a0 = 0.0f, a1 = 0.0f, a2 = 0.0f;
+        for (int k = 0; k < per; ++k) {
+          const float* p = r + a[k];
+          a0 += w[k] * p[0];
+          a1 += w[k] * p[1];
+          a2 += w[k] * p[2];
+        }
+        D[3 * d] = a0;
+        D[3 * d + 1] = a1;
+        D[3 * d + 2] = a2;
       }
     } else {
-      for (const AreaTap& t : xt) D[t.d] += t.w * r[cn_in * t.s];
+      for (int d = 0; d < dst.cols; ++d, a += per, w += per) {
+        float a0 = 0.0f;
+        for (int k = 0; k < per; ++k) a0 += w[k] * r[a[k]];
+        D[d] = a0;
+      }
     }
   }
 }
