@@ -92,8 +92,8 @@ class MetricSizeCriteria : public CGAL::Delaunay_mesh_size_criteria_2<CDT> {
 };
 
 // Faces inside the region: an odd number of constraints crossed from the
-// infinite face (outer boundaries and holes alternate).
-// A face's info is its depth once reached, -1 before.
+// infinite face (outer boundaries and holes alternate). A face's info is
+// its depth once reached, -1 before.
 void markDomain(CDT& cdt) {
   for (auto f = cdt.all_faces_begin(); f != cdt.all_faces_end(); ++f) {
     f->set_in_domain(false);
