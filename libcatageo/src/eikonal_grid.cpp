@@ -636,10 +636,23 @@ FastMarchingSummary GridFastMarching::solve(const FastMarchingOptions& options) 
 
   FastMarchingSummary summary;
   summary.vertices = d.marchable_count;
+  // Sources at distance 0 (a mask of them can cover half the image) are
+  // accepted together, outside the heap: every update is > 0, so they come
+  // first in any order, and once all are accepted a source's neighbour
+  // loop skips the other sources, which nothing can improve. Each update
+  // of the others is the same as one by one. They never enter the heap
+  // (pushing, listing, clearing and sorting them was a tenth of a
+  // non-floor front's solve).
+  std::vector<int32_t>& zero = d.zero_sources;
+  zero.clear();
   for (const auto& [i, d0] : d.sources) {
     if (S[i] == kOutside) continue;
     if (S[i] == kFar) ++summary.sources;
-    if (S[i] == kFar || d0 < D[i]) {
+    if (d0 == 0.0f) {
+      if (S[i] == kFar || D[i] > 0.0f) zero.push_back(i);  // once, at its first zero
+      D[i] = 0.0f;
+      S[i] = kTrial;
+    } else if (S[i] == kFar || d0 < D[i]) {
       D[i] = d0;
       S[i] = kTrial;
       d.heap.push(i, d0);
@@ -647,21 +660,13 @@ FastMarchingSummary GridFastMarching::solve(const FastMarchingOptions& options) 
   }
   if (summary.sources == 0)
     throw InvalidArgument("fast marching: every source lies where the metric is undefined");
-  // Sources at distance 0 (a mask of them can cover half the image) are
-  // accepted together, outside the heap: every update is > 0, so they come
-  // first in any order, and once all are accepted a source's neighbour
-  // loop skips the other sources, which nothing can improve. Each update
-  // of the others is the same as one by one.
-  std::vector<int32_t>& zero = d.zero_sources;
-  zero.clear();
-  d.heap.forEach([&](int32_t i) {
-    if (D[i] == 0.0f) zero.push_back(i);
-  });
   if (!zero.empty()) {
+    // The other sources queued afresh, as they come, without those a zero
+    // source overrode.
     d.heap.clear();
     for (const auto& [i, d0] : d.sources)
       if (S[i] == kTrial && D[i] > 0.0f) d.heap.push(i, D[i]);
-    std::sort(zero.begin(), zero.end());  // memory order
+    if (!std::is_sorted(zero.begin(), zero.end())) std::sort(zero.begin(), zero.end());  // memory order
     for (int32_t i : zero) S[i] = kAccepted;
   }
 
