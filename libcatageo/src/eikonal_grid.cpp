@@ -641,8 +641,8 @@ FastMarchingSummary GridFastMarching::solve(const FastMarchingOptions& options) 
   // first in any order, and once all are accepted a source's neighbour
   // loop skips the other sources, which nothing can improve. Each update
   // of the others is the same as one by one. They never enter the heap
-  // (pushing, listing, clearing and sorting them was a tenth of a
-  // non-floor front's solve).
+  // (the non-floor front's band above the horizon is half the pixels it
+  // accepts).
   std::vector<int32_t>& zero = d.zero_sources;
   zero.clear();
   for (const auto& [i, d0] : d.sources) {
