@@ -806,23 +806,14 @@ FreeSpace FreeSpaceExtractor::extract(cv::InputArray imageIn) {
     cv::Mat& near = d.reused.near;
     cv::dilate(mask, outside, disc(3));
     cv::dilate(mask, near, disc(1));
+    cv::subtract(outside, near, outside);  // the ring: 0/255 masks, near within outside
     size_t total = 0, decisive = 0;
-    for (int y = 0; y < outside.rows; ++y) {
-      const uint8_t* ring = outside.ptr<uint8_t>(y);
-      const uint8_t* in = near.ptr<uint8_t>(y);
-      const uint8_t* ok = on_floor.ptr<uint8_t>(y);
-      const float* fd = distance.ptr<float>(y);
-      const float* nd = non_floor.ptr<float>(y);
-      for (int x = 0; x < outside.cols; ++x) {
-        if (x + 8 <= outside.cols && (word(ring + x) & ~word(in + x)) == 0) {  // no ring pixel among these 8
-          x += 7;
-          continue;
-        }
-        if (!ring[x] || in[x] || !ok[x]) continue;
-        ++total;
-        decisive += !(fd[x] < beyond) || fd[x] - nd[x] > 0.02f;
-      }
-    }
+    forEachSet(outside, [&](int y, int x) {
+      if (!on_floor.at<uint8_t>(y, x)) return;
+      const float fd = distance.at<float>(y, x), nd = non_floor.at<float>(y, x);
+      ++total;
+      decisive += !(fd < beyond) || fd - nd > 0.02f;
+    });
     out.confidence = total ? static_cast<double>(decisive) / total : 1.0;
   }
 
