@@ -20,10 +20,10 @@ class NearestPoints {
   using Point = std::array<double, D>;
 
   NearestPoints() = default;
-  explicit NearestPoints(std::vector<Point> points) : points_(std::move(points)) {
-    if (points_.empty()) return;
-    lo_ = hi_ = points_[0];
-    for (const Point& p : points_)
+  explicit NearestPoints(const std::vector<Point>& points) {
+    if (points.empty()) return;
+    lo_ = hi_ = points[0];
+    for (const Point& p : points)
       for (int k = 0; k < D; ++k) {
         lo_[k] = std::min(lo_[k], p[k]);
         hi_[k] = std::max(hi_[k], p[k]);
@@ -37,7 +37,7 @@ class NearestPoints {
     for (int k = 0; k < D; ++k) ext[k] = hi_[k] - lo_[k];
     std::sort(ext.begin(), ext.end());
     const double area = std::max(ext[D - 1] * (D > 1 ? std::max(ext[D - 2], ext[D - 1] * 1e-3) : 1.0), 1e-12);
-    cell_ = std::max(4.0 * std::sqrt(area / static_cast<double>(points_.size())), 1e-9);
+    cell_ = std::max(4.0 * std::sqrt(area / static_cast<double>(points.size())), 1e-9);
     size_t cells = 1;
     for (int k = 0; k < D; ++k) {
       dims_[k] = std::max(1, static_cast<int>(std::ceil((hi_[k] - lo_[k]) / cell_)) + 1);
@@ -45,25 +45,28 @@ class NearestPoints {
     }
     // Counting sort of the points into their cells.
     offset_.assign(cells + 1, 0);
-    std::vector<size_t> of(points_.size());
-    for (size_t i = 0; i < points_.size(); ++i) {
-      of[i] = cellIndex(cellOf(points_[i]));
+    std::vector<size_t> of(points.size());
+    for (size_t i = 0; i < points.size(); ++i) {
+      of[i] = cellIndex(cellOf(points[i]));
       ++offset_[of[i] + 1];
     }
     for (size_t c = 0; c < cells; ++c) offset_[c + 1] += offset_[c];
-    order_.resize(points_.size());
+    order_.resize(points.size());
     std::vector<size_t> fill(offset_.begin(), offset_.end() - 1);
-    for (size_t i = 0; i < points_.size(); ++i) order_[fill[of[i]]++] = static_cast<int>(i);
+    for (size_t i = 0; i < points.size(); ++i) order_[fill[of[i]]++] = static_cast<int>(i);
+    // The points in cell order: a cell's points are read in a row.
+    sorted_.resize(points.size());
+    for (size_t j = 0; j < order_.size(); ++j) sorted_[j] = points[order_[j]];
   }
 
-  bool empty() const { return points_.empty(); }
-  size_t size() const { return points_.size(); }
+  bool empty() const { return sorted_.empty(); }
+  size_t size() const { return sorted_.size(); }
 
   /// The squared Euclidean distance from q to the nearest point (+inf when
   /// the set is empty), and its index in `nearest` when given.
   double nearestSquared(const Point& q, int* nearest = nullptr) const {
     double best = std::numeric_limits<double>::infinity();
-    if (points_.empty()) return best;
+    if (sorted_.empty()) return best;
     // Search from q's projection q' onto the grid's box: for any point p
     // in the box |p - q|^2 >= |p - q'|^2 + |q - q'|^2, and points beyond
     // shell r around q''s cell are at least r cells from q'. (Also keeps
@@ -80,7 +83,7 @@ class NearestPoints {
     for (int r = 0; r <= reach; ++r) {
       visitShell(c, r, [&](size_t cell) {
         for (size_t i = offset_[cell]; i < offset_[cell + 1]; ++i) {
-          const Point& p = points_[order_[i]];
+          const Point& p = sorted_[i];
           const double s = squared(p, q);
           if (s < best) {
             best = s;
@@ -104,18 +107,16 @@ class NearestPoints {
   void nearestSquaredAlong(const std::vector<Point>& queries, std::vector<double>& out) const {
     out.clear();
     out.reserve(queries.size());
-    std::vector<int> near;
+    std::vector<Point> near;  // the anchor's candidates, in a row
     Point anchor{};
     double slack = -1.0;  // no anchor yet
     for (const Point& q : queries) {
-      if (points_.empty()) {
+      if (sorted_.empty()) {
         out.push_back(std::numeric_limits<double>::infinity());
         continue;
       }
       if (slack >= 0.0 && squared(q, anchor) <= slack * slack) {
-        double best = std::numeric_limits<double>::infinity();
-        for (int i : near) best = std::min(best, squared(points_[i], q));
-        out.push_back(best);
+        out.push_back(leastSquared(near, q));
         continue;
       }
       const double best = nearestSquared(q);
@@ -144,8 +145,21 @@ class NearestPoints {
     for (int k = 0; k < D; ++k) s += (a[k] - b[k]) * (a[k] - b[k]);
     return s;
   }
-  // The indices of the points within `reach` of q.
-  void gather(const Point& q, double reach, std::vector<int>& out) const {
+  // The least squared distance from q to `points` (+inf when empty): four
+  // running minima, not one chain of dependent comparisons (the least is
+  // the same in any order).
+  static double leastSquared(const std::vector<Point>& points, const Point& q) {
+    constexpr double inf = std::numeric_limits<double>::infinity();
+    double b[4] = {inf, inf, inf, inf};
+    const size_t n = points.size();
+    size_t i = 0;
+    for (; i + 4 <= n; i += 4)
+      for (int l = 0; l < 4; ++l) b[l] = std::min(b[l], squared(points[i + l], q));
+    for (; i < n; ++i) b[0] = std::min(b[0], squared(points[i], q));
+    return std::min(std::min(b[0], b[1]), std::min(b[2], b[3]));
+  }
+  // The points within `reach` of q.
+  void gather(const Point& q, double reach, std::vector<Point>& out) const {
     out.clear();
     std::array<int, D> lo, hi;
     for (int k = 0; k < D; ++k) {
@@ -158,7 +172,7 @@ class NearestPoints {
     const double r2 = reach * reach;
     forEachCell(lo, hi, [&](size_t cell) {
       for (size_t j = offset_[cell]; j < offset_[cell + 1]; ++j)
-        if (squared(points_[order_[j]], q) <= r2) out.push_back(order_[j]);
+        if (squared(sorted_[j], q) <= r2) out.push_back(sorted_[j]);
     });
   }
   // Calls f(cell) for the cells of the box lo..hi (inclusive, within the grid).
@@ -218,7 +232,7 @@ class NearestPoints {
       }
   }
 
-  std::vector<Point> points_;
+  std::vector<Point> sorted_;  // the points in cell order: the j-th is point order_[j]
   Point lo_{}, hi_{};
   double cell_ = 1.0;
   std::array<int, D> dims_{};
