@@ -266,7 +266,13 @@ bool insertBoundaries(CDT& cdt, const Boundaries& b) {
   std::vector<std::vector<CDT::Vertex_handle>> handles;
   for (const auto& poly : b.polygons) {
     handles.emplace_back();
-    for (const cv::Point2d& p : poly) handles.back().push_back(cdt.insert(Point(p.x, p.y)));
+    // Each point located from the one before it, its neighbour on the
+    // boundary: a walk of a triangle or two, not across the triangulation.
+    CDT::Face_handle hint;
+    for (const cv::Point2d& p : poly) {
+      handles.back().push_back(cdt.insert(Point(p.x, p.y), hint));
+      hint = handles.back().back()->face();
+    }
   }
   const auto points = cdt.number_of_vertices();
   for (const auto& vh : handles)
@@ -341,7 +347,11 @@ TriangleMesh meshFromMask(cv::InputArray maskIn, const CdtOptions& o) {
         if (xi >= mask.cols || yi >= mask.rows || !inside(xi, yi)) continue;
         seeds.emplace_back(x + wiggle * jitter(2 * n), y + wiggle * jitter(2 * n + 1));
       }
-    cdt.insert(seeds.begin(), seeds.end());
+    // In lattice order, each located from the seed before it (a row's
+    // first walks back across one row): CGAL's range insertion sorts them
+    // along a Hilbert curve first, which took a fifth of the insertion.
+    CDT::Face_handle hint;
+    for (const Point& p : seeds) hint = cdt.insert(p, hint)->face();
   }
   return refineAndExtract(cdt, o);
 }
