@@ -81,7 +81,7 @@ void bindNavigator(py::module_& m) {
       .def_readwrite("compare_euclidean", &NavigatorOptionsPy::compare_euclidean,
                      "plan the Euclidean path too (True)")
       .def_readwrite("mesh", &NavigatorOptionsPy::mesh,
-                     "CdtOptions of the free space's mesh that both planners share (max_edge 6, lattice seeds)")
+                     "CdtOptions of the free space's mesh that both planners share (max_edge 8, lattice seeds)")
       .def("__repr__", [](const NavigatorOptionsPy& o) {
         std::ostringstream s;
         s << "NavigatorOptions(riemannian.metric=" << toString(o.riemannian.options.metric)

@@ -146,7 +146,7 @@ void bindPlanning(py::module_& m) {
           [](PlanningOptionsPy& o, double v) { o.options.step_m = v; },
           "spacing of the resampled path for controllers (path_m, poses) [m] (0.05)")
       .def_readwrite("mesh", &PlanningOptionsPy::mesh,
-                     "CdtOptions of the free space's mesh when the planner makes it (max_edge 6, lattice seeds)")
+                     "CdtOptions of the free space's mesh when the planner makes it (max_edge 8, lattice seeds)")
       .def_property(
           "snap", [](const PlanningOptionsPy& o) { return o.options.snap; },
           [](PlanningOptionsPy& o, bool v) { o.options.snap = v; },

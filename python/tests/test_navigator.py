@@ -75,7 +75,7 @@ def test_options_choose_the_planners(parabolic, hall_image, frame):
     o = catageo.NavigatorOptions(compare_euclidean=False)
     o.riemannian.max_speed = 0.5
     o.free_space.margin = 1
-    assert o.mesh.max_edge == 6.0 and o.mesh.lattice_seeds and o.compare_euclidean is False
+    assert o.mesh.max_edge == 8.0 and o.mesh.lattice_seeds and o.compare_euclidean is False
     nav = catageo.Navigator(parabolic, o)
     f = nav.process(hall_image, START, GOAL)
     assert len(f.euclidean) == 0 and f.seconds.euclidean == 0.0

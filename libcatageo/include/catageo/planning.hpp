@@ -67,11 +67,12 @@ struct PlanningOptions {
   double floor_radius = 10.0;  ///< largest floor radius of the floor metric [m]
   BacktrackOptions backtrack;
 
-  /// Boundaries within 1 px, edges of at most 6 px, lattice seeds.
+  /// Boundaries within 1 px, edges of at most 8 px, lattice seeds (F1 is
+  /// smooth: bench/mesh_resolution.py measures what coarser edges change).
   static CdtOptions defaultMeshOptions() {
     CdtOptions o;
     o.simplify_tolerance = 1.0;
-    o.max_edge = 6.0;
+    o.max_edge = 8.0;
     o.lattice_seeds = true;
     return o;
   }
