@@ -371,3 +371,73 @@ TEST(GridEikonal, SourcesAtZeroGiveTheDistancesOfSourcesOneByOne) {
   EXPECT_GT(reached, 200000);
   EXPECT_LE(worst, 1e-6);
 }
+
+TEST(GridEikonal, AnUntidyQueueStaysWithinAboutItsBucketWidth) {
+  // Yatziv et al.'s buckets: first in, first out within a width. On a
+  // constant anisotropic metric (some 45-degree triangles obtuse, so the
+  // order matters) each distance stays within twice the width of the
+  // exact order's, and as close to |x - s|_G.
+  const cv::Mat mask = discMask(161, 75);
+  const cv::Point2d s(80.3, 79.6);
+  const cv::Matx22d G = rotatedMetric(2.0, 30.0);
+  const GridMetric metric(MetricField::constant(G), mask.size(), mask);
+  FastMarchingOptions exact;
+  exact.max_distance = 120.0;
+  GridFastMarching fm(metric);
+  fm.addSourcePoint(s);
+  fm.solve(exact);
+  const cv::Mat reference = fm.distance().clone();
+  for (double width : {0.05, 0.25, 1.0}) {
+    FastMarchingOptions untidy = exact;
+    untidy.bucket_width = width;
+    fm.solve(untidy);
+    const cv::Mat d = fm.distance();
+    double worst = 0.0, sum = 0.0, worst_exact = 0.0, worst_untidy = 0.0;
+    int n = 0;
+    for (int y = 0; y < d.rows; ++y)
+      for (int x = 0; x < d.cols; ++x) {
+        const double a = d.at<float>(y, x), b = reference.at<float>(y, x);
+        if (!std::isfinite(a) || !std::isfinite(b)) continue;
+        const cv::Vec2d e(x - s.x, y - s.y);
+        const double truth = std::sqrt(e.dot(G * e));
+        worst = std::max(worst, std::abs(a - b));
+        worst_exact = std::max(worst_exact, std::abs(b - truth));
+        worst_untidy = std::max(worst_untidy, std::abs(a - truth));
+        sum += std::abs(a - b);
+        ++n;
+      }
+    ASSERT_GT(n, 10000) << width;
+    if (width == 1.0) EXPECT_GT(worst, 0.0);  // the buckets did change the order
+    EXPECT_LE(worst, 2.0 * width) << width;
+    EXPECT_LE(sum / n, 0.25 * width) << width;
+    EXPECT_LE(worst_untidy, worst_exact + 2.0 * width) << width;
+  }
+  // Where the width would not do, the heap's exact order: without a
+  // finite max_distance, and with stop_when (which wants the distances in
+  // order).
+  FastMarchingOptions unbounded;
+  unbounded.bucket_width = 0.25;
+  fm.solve(unbounded);
+  cv::Mat diff;
+  cv::absdiff(fm.distance(), reference, diff);
+  const cv::Mat within = reference <= 100.0f;
+  double most = 0.0;
+  cv::minMaxLoc(diff, nullptr, &most, nullptr, nullptr, within);
+  EXPECT_EQ(most, 0.0);
+  FastMarchingOptions ordered = exact;
+  ordered.bucket_width = 0.25;
+  double last = -1.0;
+  bool increasing = true;
+  ordered.stop_when = [&](double dist) {
+    increasing = increasing && dist >= last;
+    last = dist;
+    return false;
+  };
+  fm.solve(ordered);
+  EXPECT_TRUE(increasing);
+  FastMarchingOptions bad;
+  bad.bucket_width = -1.0;
+  EXPECT_THROW(fm.solve(bad), InvalidArgument);
+  bad.bucket_width = NAN;
+  EXPECT_THROW(fm.solve(bad), InvalidArgument);
+}

@@ -470,6 +470,8 @@ FastMarchingSummary FastMarching::solve(const FastMarchingOptions& options) {
   const FastMarchingShared& sh = *d.shared;
   if (d.source_vertices.empty()) throw InvalidArgument("fast marching: no source");
   if (!(options.max_distance > 0.0)) throw InvalidArgument("fast marching: max_distance must be > 0");
+  if (!(options.bucket_width >= 0.0) || !std::isfinite(options.bucket_width))
+    throw InvalidArgument("fast marching: bucket_width must be >= 0 and finite");
   const auto t0 = std::chrono::steady_clock::now();
   const int nv = static_cast<int>(sh.mesh.vertexCount());
   std::fill(d.dist.begin(), d.dist.end(), kInf);

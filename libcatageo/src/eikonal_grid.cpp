@@ -7,6 +7,7 @@
 #include <catageo/eikonal.hpp>
 
 #include "arrays.hpp"
+#include "bucket_queue.hpp"
 #include "vertex_heap.hpp"
 
 #include <algorithm>
@@ -232,6 +233,7 @@ struct GridFastMarchingData {
   bool scaled_dirty = true;
   cv::Mat region;                 // CV_8U or empty
   VertexHeap<float> heap;
+  BucketQueue<float> buckets;  // the untidy queue (FastMarchingOptions::bucket_width)
   std::vector<std::pair<int32_t, float>> sources;
   std::vector<int32_t> zero_sources;  // solve()'s, kept for its capacity
   std::vector<uint8_t> is_vertex_source;  // per padded pixel, for backtracking
@@ -623,6 +625,8 @@ FastMarchingSummary GridFastMarching::solve(const FastMarchingOptions& options) 
   const GridMetricData& m = *d.m;
   if (d.sources.empty()) throw InvalidArgument("fast marching: no source");
   if (!(options.max_distance > 0.0)) throw InvalidArgument("fast marching: max_distance must be > 0");
+  if (!(options.bucket_width >= 0.0) || !std::isfinite(options.bucket_width))
+    throw InvalidArgument("fast marching: bucket_width must be >= 0 and finite");
   const auto t0 = std::chrono::steady_clock::now();
 
   float* D = d.dist.data();
@@ -633,6 +637,16 @@ FastMarchingSummary GridFastMarching::solve(const FastMarchingOptions& options) 
     for (size_t i = 0; i < d.inv_w2.size(); ++i)
       if (!(d.inv_w2[i] < INFINITY)) d.state[i] = kOutside;
   d.heap.clear();
+  const double width = options.bucket_width;
+  const bool untidy = width > 0.0 && std::isfinite(options.max_distance) && !options.stop_when &&
+                      options.max_distance / width <= static_cast<double>(1 << 20);
+  if (untidy) d.buckets.reset(static_cast<float>(width), static_cast<float>(options.max_distance));
+  auto queue = [&](int32_t i, float key) {
+    if (untidy)
+      d.buckets.push(i, key);
+    else
+      d.heap.push(i, key);
+  };
 
   FastMarchingSummary summary;
   summary.vertices = d.marchable_count;
@@ -655,7 +669,7 @@ FastMarchingSummary GridFastMarching::solve(const FastMarchingOptions& options) 
     } else if (S[i] == kFar || d0 < D[i]) {
       D[i] = d0;
       S[i] = kTrial;
-      d.heap.push(i, d0);
+      if (!untidy) d.heap.push(i, d0);
     }
   }
   if (summary.sources == 0)
@@ -669,6 +683,9 @@ FastMarchingSummary GridFastMarching::solve(const FastMarchingOptions& options) 
     if (!std::is_sorted(zero.begin(), zero.end())) std::sort(zero.begin(), zero.end());  // memory order
     for (int32_t i : zero) S[i] = kAccepted;
   }
+  if (untidy)  // each source once, at its least distance
+    for (const auto& [i, d0] : d.sources)
+      if (S[i] == kTrial && D[i] > 0.0f && d0 == D[i]) d.buckets.push(i, D[i]);
 
   // The target: the 4x4 pixels around it, checked every 64 acceptances.
   std::vector<int32_t> target;
@@ -707,7 +724,7 @@ FastMarchingSummary GridFastMarching::solve(const FastMarchingOptions& options) 
     if (S[x] == kFar || c < D[x]) {
       D[x] = c;
       S[x] = kTrial;
-      d.heap.push(x, c);
+      queue(x, c);
     }
   };
   // The split of x's obtuse triangle k, in pixel indices (-1 outside).
@@ -770,6 +787,17 @@ FastMarchingSummary GridFastMarching::solve(const FastMarchingOptions& options) 
     int v;
     if (next_zero < zero.size()) {
       v = zero[next_zero++];
+    } else if (untidy) {
+      if (d.buckets.empty()) break;
+      const auto e = d.buckets.pop();
+      if (S[e.vertex] == kAccepted || e.key != D[e.vertex]) continue;  // outdated
+      Dv = e.key;
+      if (Dv > max_distance) {
+        summary.reason = StopReason::MaxDistance;
+        break;
+      }
+      v = e.vertex;
+      S[v] = kAccepted;
     } else {
       if (d.heap.empty()) break;
       Dv = d.heap.topKey();
@@ -865,10 +893,15 @@ FastMarchingSummary GridFastMarching::solve(const FastMarchingOptions& options) 
     }
   }
   // Only accepted pixels carry a final distance.
-  d.heap.forEach([&](int32_t i) {
+  const auto unreached = [&](int32_t i) {
+    if (S[i] == kAccepted) return;
     D[i] = kNaNf;
     S[i] = kFar;
-  });
+  };
+  if (untidy)
+    d.buckets.forEach(unreached);
+  else
+    d.heap.forEach(unreached);
   d.heap.clear();
   summary.unreached = summary.vertices - summary.accepted;
   summary.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
@@ -899,7 +932,7 @@ double GridFastMarching::distanceAt(const cv::Point2d& p) const {
 size_t GridFastMarching::memoryBytes() const noexcept {
   const GridFastMarchingData& d = *d_;
   return d.dist.capacity() * sizeof(float) + d.state.capacity() + d.marchable.capacity() +
-         (d.inv_w2.capacity() + d.scaled.capacity() + d.ceiling.capacity()) * sizeof(float) + d.is_vertex_source.capacity() + d.heap.capacityBytes() +
+         (d.inv_w2.capacity() + d.scaled.capacity() + d.ceiling.capacity()) * sizeof(float) + d.is_vertex_source.capacity() + d.heap.capacityBytes() + d.buckets.capacityBytes() +
          d.sources.capacity() * sizeof(d.sources[0]) + (d.vertex_sources.capacity() + d.zero_sources.capacity()) * sizeof(int32_t) +
          d.region.total();
 }

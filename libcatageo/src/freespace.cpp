@@ -182,6 +182,12 @@ cv::Mat disc(int radius) { return cv::getStructuringElement(cv::MORPH_ELLIPSE, {
 
 namespace {
 
+// The fronts' untidy queue (FastMarchingOptions::bucket_width), in Dc
+// units: a thousandth of a unit colour contrast, 0.3 % of the default
+// competing_limit. Against the exact order, every one of the 20 scenes'
+// IoU and precision moved by 0.001 at most, in 5 % less time.
+constexpr double kFrontBucket = 1e-3;
+
 // Eight bytes of a mask as one word.
 inline uint64_t word(const uint8_t* p) {
   uint64_t w;
@@ -554,6 +560,7 @@ FreeSpace FreeSpaceExtractor::extract(cv::InputArray imageIn) {
     // there too, and wins whatever the non-floor front reaches later.
     FastMarchingOptions no;
     no.max_distance = limit;
+    no.bucket_width = kFrontBucket;
     cv::Mat& ceiling = d.reused.ceiling;
     cv::add(floor_distance, clear_margin, ceiling);  // NaN (floor not reached): no ceiling
     lv.solver->setCeiling(ceiling);
@@ -599,6 +606,10 @@ FreeSpace FreeSpaceExtractor::extract(cv::InputArray imageIn) {
       if (c.keep[i]) lv.solver->addSourcePixel(l.seeds[i], 0.0);
     FastMarchingOptions fo;
     fo.max_distance = o.max_distance;
+    // Alone, the front keeps the exact order: its threshold comes from the
+    // histogram of the distances as they are accepted, and a threshold
+    // given instead gives the same mask.
+    fo.bucket_width = d.competing ? kFrontBucket : 0.0;
     finder = ValleyFinder(o.max_distance);
     if (o.threshold > 0.0)
       fo.max_distance = std::min({o.max_distance, o.threshold, reach});

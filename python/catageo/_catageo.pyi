@@ -313,8 +313,9 @@ class FastMarchingOptions:
     max_distance: float
     target: _Point | None
     stop_when: Callable[[float], bool] | None
+    bucket_width: float
     def __init__(self, max_distance: float = ..., target: _Point | None = None,
-                 stop_when: Callable[[float], bool] | None = None) -> None: ...
+                 stop_when: Callable[[float], bool] | None = None, bucket_width: float = 0.0) -> None: ...
 
 class FastMarchingSummary:
     @property

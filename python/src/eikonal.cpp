@@ -134,7 +134,7 @@ void bindCommonCalls(py::class_<S>& cls) {
           },
           py::arg("options") = py::none(),
           "Marches from the sources; options as a FastMarchingOptions or keywords (max_distance,\n"
-          "target, stop_when). Returns a FastMarchingSummary. InvalidArgument without sources.\n"
+          "target, stop_when, bucket_width). Returns a FastMarchingSummary. InvalidArgument without sources.\n"
           "Releases the GIL.")
       .def(
           "distance_at",
@@ -179,15 +179,16 @@ void bindEikonal(py::module_& m) {
 
   py::class_<FastMarchingOptions>(m, "FastMarchingOptions", "Options of FastMarching.solve (keywords: the fields).")
       .def(py::init([](double max_distance, std::optional<cv::Point2d> target,
-                       std::function<bool(double)> stop_when) {
+                       std::function<bool(double)> stop_when, double bucket_width) {
              FastMarchingOptions o;
              o.max_distance = max_distance;
              o.target = target;
              o.stop_when = std::move(stop_when);
+             o.bucket_width = bucket_width;
              return o;
            }),
            py::arg("max_distance") = std::numeric_limits<double>::infinity(), py::arg("target") = py::none(),
-           py::arg("stop_when") = py::none())
+           py::arg("stop_when") = py::none(), py::arg("bucket_width") = 0.0)
       .def_readwrite("max_distance", &FastMarchingOptions::max_distance,
                      "stop once the front passes this distance; beyond it stays inf")
       .def_readwrite("target", &FastMarchingOptions::target,
@@ -195,12 +196,16 @@ void bindEikonal(py::module_& m) {
       .def_readwrite("stop_when", &FastMarchingOptions::stop_when,
                      "f(distance) -> bool or None: called with each accepted distance, in increasing order;\n"
                      "True stops the march (StopReason.callback). Called with the GIL: slow")
+      .def_readwrite("bucket_width", &FastMarchingOptions::bucket_width,
+                     "> 0: the lattice solver orders its front in buckets this wide (an untidy queue, O(1) per\n"
+                     "pixel, distances off by about the width) when max_distance is finite (at most 2^20 widths)\n"
+                     "and stop_when is None; 0 = the exact order of a heap (the mesh solver's always)")
       .def("__repr__", [](const FastMarchingOptions& o) {
         std::ostringstream s;
         s << "FastMarchingOptions(max_distance=" << o.max_distance << ", target=";
         if (o.target) s << "(" << o.target->x << ", " << o.target->y << ")";
         else s << "None";
-        s << ")";
+        s << ", bucket_width=" << o.bucket_width << ")";
         return s.str();
       });
 

@@ -223,6 +223,26 @@ def test_lattice_sphere_distances_are_great_circle_angles(hyperbolic):
     assert relative.mean() < 0.005 and relative.max() < 0.02
 
 
+def test_a_bucket_width_orders_the_lattice_front_within_it():
+    # A constant anisotropic metric: |x - s|_G exact, and the order matters.
+    g = np.zeros((90, 110, 3), np.float32)
+    g[...] = (4.0, 1.0, 1.0)
+    fm = catageo.GridFastMarching(catageo.GridMetric.from_samples(g))
+    fm.add_source_point((55.0, 45.0))
+    fm.solve(max_distance=40.0)
+    exact = fm.distance().copy()
+    options = catageo.FastMarchingOptions(max_distance=40.0, bucket_width=0.5)
+    assert options.bucket_width == 0.5 and "bucket_width=0.5" in repr(options)
+    fm.solve(options)
+    untidy = fm.distance()
+    both = np.isfinite(exact) & np.isfinite(untidy)
+    assert both.sum() > 2000
+    diff = np.abs(untidy[both] - exact[both])
+    assert 0.0 < diff.max() <= 1.0 and diff.mean() < 0.125
+    with pytest.raises(catageo.InvalidArgument):
+        fm.solve(bucket_width=-1.0)
+
+
 def test_a_callback_stops_the_front_and_copies_share_the_set_up():
     mesh = catageo.grid_mesh((100, 80))
     fm = catageo.FastMarching(mesh, catageo.MetricField.euclidean())

@@ -60,6 +60,15 @@ struct FastMarchingOptions {
   /// true stops the march there (StopReason::Callback). For fronts that
   /// decide online where to stop, such as free space's threshold.
   std::function<bool(double)> stop_when;
+  /// > 0: the lattice solver (GridFastMarching) orders its front with an
+  /// untidy queue of buckets this wide instead of a heap (Yatziv,
+  /// Bartesaghi and Sapiro, "O(N) implementation of the fast marching
+  /// algorithm", 2006): first in, first out within a bucket, O(1) per
+  /// pixel, each distance off by about the width at most. Used with a
+  /// finite max_distance of at most 2^20 widths and no stop_when (whose
+  /// distances must come in order); otherwise, and by the mesh solver, the
+  /// exact order of a heap. 0 = the exact order.
+  double bucket_width = 0.0;
 };
 
 /// What a solve did (Ceres-style report).
