@@ -390,8 +390,13 @@ TEST(GridEikonal, AnUntidyQueueStaysWithinAboutItsBucketWidth) {
   for (double width : {0.05, 0.25, 1.0}) {
     FastMarchingOptions untidy = exact;
     untidy.bucket_width = width;
-    fm.solve(untidy);
+    EXPECT_EQ(fm.solve(untidy).reason, StopReason::MaxDistance) << width;
     const cv::Mat d = fm.distance();
+    // Nothing beyond max_distance, and everything well within it reached.
+    double most = 0.0;
+    cv::minMaxLoc(d, nullptr, &most, nullptr, nullptr, d == d);
+    EXPECT_LE(most, exact.max_distance) << width;
+    EXPECT_EQ(cv::countNonZero((reference <= exact.max_distance - 2.0 * width) & (d != d)), 0) << width;
     double worst = 0.0, sum = 0.0, worst_exact = 0.0, worst_untidy = 0.0;
     int n = 0;
     for (int y = 0; y < d.rows; ++y)

@@ -791,11 +791,15 @@ FastMarchingSummary GridFastMarching::solve(const FastMarchingOptions& options) 
       if (d.buckets.empty()) break;
       const auto e = d.buckets.pop();
       if (S[e.vertex] == kAccepted || e.key != D[e.vertex]) continue;  // outdated
-      Dv = e.key;
-      if (Dv > max_distance) {
+      if (e.key > max_distance) {
+        // Beyond: never accepted. The queue is not done, as later entries
+        // of the last bucket may still lie within.
         summary.reason = StopReason::MaxDistance;
-        break;
+        D[e.vertex] = kNaNf;
+        S[e.vertex] = kFar;
+        continue;
       }
+      Dv = e.key;
       v = e.vertex;
       S[v] = kAccepted;
     } else {
