@@ -110,29 +110,33 @@ std::string pathCsv(const PlannedPath& p) {
   return out;
 }
 
-nlohmann::json pathJson(const PlannedPath& p, const UnifiedCamera& camera) {
+nlohmann::json pathJson(const PlannedPath& p, const UnifiedCamera& camera, bool points) {
   nlohmann::json j;
   j["metric"] = toString(p.metric);
   j["start"] = {p.start.x, p.start.y};
   j["goal"] = {p.goal.x, p.goal.y};
-  nlohmann::json px = nlohmann::json::array(), fl = nlohmann::json::array();
-  for (const auto& q : p.pixels) px.push_back({q.x, q.y});
-  for (const auto& X : p.floor) fl.push_back(std::isfinite(X[0]) ? nlohmann::json({X[0], X[1]}) : nlohmann::json(nullptr));
-  j["path"] = px;
-  if (!p.floor.empty()) j["path_floor_m"] = fl;
+  if (points) {
+    nlohmann::json px = nlohmann::json::array(), fl = nlohmann::json::array();
+    for (const auto& q : p.pixels) px.push_back({q.x, q.y});
+    for (const auto& X : p.floor) fl.push_back(std::isfinite(X[0]) ? nlohmann::json({X[0], X[1]}) : nlohmann::json(nullptr));
+    j["path"] = px;
+    if (!p.floor.empty()) j["path_floor_m"] = fl;
+  }
   j["length_px"] = p.length_px;
   j["length_rad"] = p.length_rad;
   j["length_m"] = finite(p.length_m);
   const char* unit = metricUnit(p.metric);
   j["clearance"] = {{"unit", unit}, {"min", finite(p.min_clearance)}, {"mean", finite(p.mean_clearance)}};
   j["clearance_m"] = {{"min", finite(p.min_clearance_m)}, {"mean", finite(p.mean_clearance_m)}};
-  nlohmann::json profile = nlohmann::json::array();
-  for (size_t i = 0; i < p.pixels.size(); ++i) {
-    nlohmann::json e = {{"s", p.arc_length[i]}, {"speed", p.speed[i]}, {"clearance", finite(p.clearance[i])}};
-    if (!p.clearance_m.empty()) e["clearance_m"] = finite(p.clearance_m[i]);
-    profile.push_back(e);
+  if (points) {
+    nlohmann::json profile = nlohmann::json::array();
+    for (size_t i = 0; i < p.pixels.size(); ++i) {
+      nlohmann::json e = {{"s", p.arc_length[i]}, {"speed", p.speed[i]}, {"clearance", finite(p.clearance[i])}};
+      if (!p.clearance_m.empty()) e["clearance_m"] = finite(p.clearance_m[i]);
+      profile.push_back(e);
+    }
+    j["velocity_profile"] = profile;
   }
-  j["velocity_profile"] = profile;
   j["saturation"] = p.saturation;
   j["saturation_m"] = finite(p.saturation_m);
   if (!p.path_m.empty() || camera.parameters().floor_height > 0.0) {
@@ -141,6 +145,8 @@ nlohmann::json pathJson(const PlannedPath& p, const UnifiedCamera& camera) {
                                  "turned by forward_angle), y to the robot's left, z up; metres; yaw counter-clockwise "
                                  "from x, radians"},
                   {"forward_angle_deg", camera.parameters().forward_angle}};
+  }
+  if (points && (!p.path_m.empty() || camera.parameters().floor_height > 0.0)) {
     nlohmann::json xy = nlohmann::json::array(), poses = nlohmann::json::array();
     for (const auto& q : p.path_m) xy.push_back({q[0], q[1]});
     for (const auto& q : p.poses) poses.push_back({q[0], q[1], q[2]});

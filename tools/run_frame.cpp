@@ -184,16 +184,22 @@ FrameResult processFrame(Navigator& navigator, const cv::Mat& image, const Frame
   }
   if (!result.images.empty()) stages["pictures"] = secondsSince(t);
 
-  result.path_riemannian = pathJson(pr, cam);
-  result.path_euclidean = pathJson(pe, cam);
-  if ((o.outputs & kPaths) && floor) {
-    result.csv_riemannian = pathCsv(pr);
-    result.csv_euclidean = pathCsv(pe);
+  // The paths' files only when asked for; the report has their figures.
+  if (o.outputs & kPaths) {
+    result.path_riemannian = pathJson(pr, cam);
+    result.path_euclidean = pathJson(pe, cam);
+    report["riemannian"] = pathSummaryJson(result.path_riemannian);
+    report["euclidean"] = pathSummaryJson(result.path_euclidean);
+    if (floor) {
+      result.csv_riemannian = pathCsv(pr);
+      result.csv_euclidean = pathCsv(pe);
+    }
+  } else {
+    report["riemannian"] = pathJson(pr, cam, false);
+    report["euclidean"] = pathJson(pe, cam, false);
   }
-  const nlohmann::json &jr = result.path_riemannian, &je = result.path_euclidean;
+  const nlohmann::json &jr = report["riemannian"], &je = report["euclidean"];
   // The paper's figures 12 and 13: clearance along both paths.
-  report["riemannian"] = pathSummaryJson(jr);
-  report["euclidean"] = pathSummaryJson(je);
   report["comparison"] = {
       {"metric", toString(pr.metric)},
       {"min_clearance_m", {{"riemannian", jr["clearance_m"]["min"]}, {"euclidean", je["clearance_m"]["min"]}}},
