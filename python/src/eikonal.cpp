@@ -198,8 +198,8 @@ void bindEikonal(py::module_& m) {
                      "True stops the march (StopReason.callback). Called with the GIL: slow")
       .def_readwrite("bucket_width", &FastMarchingOptions::bucket_width,
                      "> 0: the lattice solver orders its front in buckets this wide (an untidy queue, O(1) per\n"
-                     "pixel, distances off by about the width) when max_distance is finite (at most 2^20 widths)\n"
-                     "and stop_when is None; 0 = the exact order of a heap (the mesh solver's always)")
+                     "pixel, distances off by up to about twice the width) when max_distance is finite (at most\n"
+                     "2^20 widths) and stop_when is None; 0 = the exact order of a heap (the mesh solver's always)")
       .def("__repr__", [](const FastMarchingOptions& o) {
         std::ostringstream s;
         s << "FastMarchingOptions(max_distance=" << o.max_distance << ", target=";

@@ -64,7 +64,7 @@ struct FastMarchingOptions {
   /// untidy queue of buckets this wide instead of a heap (Yatziv,
   /// Bartesaghi and Sapiro, "O(N) implementation of the fast marching
   /// algorithm", 2006): first in, first out within a bucket, O(1) per
-  /// pixel, each distance off by about the width at most. Used with a
+  /// pixel, each distance off by up to about twice the width. Used with a
   /// finite max_distance of at most 2^20 widths and no stop_when (whose
   /// distances must come in order); otherwise, and by the mesh solver, the
   /// exact order of a heap. 0 = the exact order.
