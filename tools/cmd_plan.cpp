@@ -79,7 +79,7 @@ int run(const PlanCommand& o) {
   info(o.common, "plan", "wrote " + o.output + ": " + std::to_string(path.pixels.size()) + " points, " +
                              std::to_string(path.length_px) + " px, min clearance " +
                              std::to_string(path.min_clearance) + " " + j["clearance"]["unit"].get<std::string>());
-  if (o.common.json) printJson(pathSummaryJson(j));
+  if (o.common.json) printJson(pathJson(path, cam, false));
   return kOk;
 }
 

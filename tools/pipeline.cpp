@@ -139,14 +139,15 @@ nlohmann::json pathJson(const PlannedPath& p, const UnifiedCamera& camera, bool 
   }
   j["saturation"] = p.saturation;
   j["saturation_m"] = finite(p.saturation_m);
-  if (!p.path_m.empty() || camera.parameters().floor_height > 0.0) {
+  const bool robot_frame = !p.path_m.empty() || camera.parameters().floor_height > 0.0;
+  if (robot_frame) {
     j["frame"] = {{"name", "robot"},
                   {"definition", "origin on the floor below the viewpoint, x forward (toward the top of the image, "
                                  "turned by forward_angle), y to the robot's left, z up; metres; yaw counter-clockwise "
                                  "from x, radians"},
                   {"forward_angle_deg", camera.parameters().forward_angle}};
   }
-  if (points && (!p.path_m.empty() || camera.parameters().floor_height > 0.0)) {
+  if (points && robot_frame) {
     nlohmann::json xy = nlohmann::json::array(), poses = nlohmann::json::array();
     for (const auto& q : p.path_m) xy.push_back({q[0], q[1]});
     for (const auto& q : p.poses) poses.push_back({q[0], q[1], q[2]});
@@ -160,14 +161,6 @@ nlohmann::json pathJson(const PlannedPath& p, const UnifiedCamera& camera, bool 
   }
   j["seconds"] = p.seconds;
   return j;
-}
-
-nlohmann::json pathSummaryJson(const nlohmann::json& path_json) {
-  nlohmann::json s = path_json;
-  for (const char* key : {"path", "path_floor_m", "velocity_profile", "path_m", "poses", "s_m", "clearance_along_m",
-                          "velocity_mps"})
-    s.erase(key);
-  return s;
 }
 
 namespace {

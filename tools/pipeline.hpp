@@ -67,14 +67,10 @@ PlannedPath planBetween(const PathPlanner& planner, const PlanPoint& start, cons
 /// clearance figures, velocity profile; with floor_height the path for a
 /// controller in the robot frame (path_m, poses, s_m, clearance_along_m,
 /// velocity_mps) and the frame's definition. Without `points`, none of the
-/// per-point arrays: what pathSummaryJson leaves, made directly (a frame's
-/// report wants only that, and the arrays cost a few ms a frame).
+/// per-point arrays (path, path_floor_m, velocity_profile, path_m, poses,
+/// s_m, clearance_along_m, velocity_mps): the figures of a path, for
+/// summaries (a frame's report, where the arrays cost a few ms a frame).
 nlohmann::json pathJson(const PlannedPath& path, const UnifiedCamera& camera, bool points = true);
-
-/// pathJson without the per-point arrays (path, path_floor_m,
-/// velocity_profile, path_m, poses, s_m, ...): the figures of a path, for
-/// summaries.
-nlohmann::json pathSummaryJson(const nlohmann::json& path_json);
 
 /// The path for a controller as CSV: a header line
 /// "s_m,x,y,yaw,clearance_m,velocity_mps", then one line per point of

@@ -188,16 +188,13 @@ FrameResult processFrame(Navigator& navigator, const cv::Mat& image, const Frame
   if (o.outputs & kPaths) {
     result.path_riemannian = pathJson(pr, cam);
     result.path_euclidean = pathJson(pe, cam);
-    report["riemannian"] = pathSummaryJson(result.path_riemannian);
-    report["euclidean"] = pathSummaryJson(result.path_euclidean);
     if (floor) {
       result.csv_riemannian = pathCsv(pr);
       result.csv_euclidean = pathCsv(pe);
     }
-  } else {
-    report["riemannian"] = pathJson(pr, cam, false);
-    report["euclidean"] = pathJson(pe, cam, false);
   }
+  report["riemannian"] = pathJson(pr, cam, false);
+  report["euclidean"] = pathJson(pe, cam, false);
   const nlohmann::json &jr = report["riemannian"], &je = report["euclidean"];
   // The paper's figures 12 and 13: clearance along both paths.
   report["comparison"] = {
