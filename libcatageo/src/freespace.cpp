@@ -507,9 +507,9 @@ FreeSpace FreeSpaceExtractor::extract(cv::InputArray imageIn) {
       structureTensor(boxed, o.colour.tensor).convertTo(c.tensor, CV_32FC3, o.hybrid_lambda);
     else
       c.tensor = detail::edgeTensor(boxed, o.colour_metric, o.intensity_weight, o.colour.tensor);
-    // Shared by every front's metric at this level; no edge outside the box.
-    c.edges.create(c.img.size(), CV_32FC4);
-    c.edges.setTo(0.0f);
+    // Shared by every front's metric at this level; no edge outside the box
+    // (zeroed once: each frame writes the box alone).
+    if (c.edges.size() != c.img.size() || c.edges.type() != CV_32FC4) c.edges = cv::Mat::zeros(c.img.size(), CV_32FC4);
     cv::Mat inside = c.edges(lv.cues);
     detail::principalEdges(c.tensor, inside);
   };
@@ -629,8 +629,10 @@ FreeSpace FreeSpaceExtractor::extract(cv::InputArray imageIn) {
     }
   };
   auto appearanceCosts = [&](const Level& lv, Cues& c) {
-    c.likelihood.create(c.img.size(), CV_32F);  // 0 outside the mirror, as the model gives
-    c.likelihood.setTo(0.0f);
+    // 0 outside the mirror, as the model gives; zeroed once, as each frame
+    // writes the box alone. (It is handed out only upsampled, or cloned.)
+    if (c.likelihood.size() != c.img.size() || c.likelihood.type() != CV_32F)
+      c.likelihood = cv::Mat::zeros(c.img.size(), CV_32F);
     d.model
         .likelihood(c.img(lv.cues), lv.layout.domain(lv.cues), o.appearance_scale * lv.scale / d.work.scale)
         .copyTo(c.likelihood(lv.cues));
