@@ -99,6 +99,7 @@ int main(int argc, char** argv) {
     const cv::Point2d start = scenePixel(cam, j, "start"), goal = scenePixel(cam, j, "goal");
     NavigatorOptions no;
     no.riemannian.snap = no.euclidean.snap = true;  // a start or goal just outside a mask is no benchmark failure
+    no.free_space.floor_likelihood_map = false;     // as catageo run: nothing reads it
     Navigator nav(cam, no);
     nav.process(image, start, goal);  // warm up (first-touch page faults)
     std::vector<double> fs, mesh, riem, eucl, total, cpu, faults;

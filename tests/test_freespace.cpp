@@ -9,6 +9,8 @@
 #include "freespace_cues.hpp"
 
 #include <gtest/gtest.h>
+
+#include <cstring>
 #include <opencv2/imgcodecs.hpp>
 #include <opencv2/imgproc.hpp>
 
@@ -343,6 +345,38 @@ TEST(FreeSpace, TheWorkingImageIsTheAreaAverageOpenCvMakes) {
   const cv::Mat same(20, 30, CV_8UC3, cv::Scalar(10, 20, 30));
   EXPECT_EQ(cv::norm(detail::workingImage(same, same.size()), detail::workingImage(same), cv::NORM_INF), 0.0);
   EXPECT_THROW(detail::workingImage(same, {31, 20}), InvalidArgument);
+}
+
+TEST(FreeSpace, AFramesResultDoesNotDependOnTheFrameBeforeNorOnTheLikelihoodMap) {
+  // The extractor keeps its buffers from frame to frame (the parts of them
+  // outside the mirror's box are written once): a frame after another one
+  // gives what a fresh extractor gives it, bit for bit; without the
+  // full-resolution likelihood map, the same again.
+  const std::string base = kScenes + "obstacles_indoor_parabolic";
+  const UnifiedCamera cam = readCalibration(base + ".yaml");
+  const cv::Mat image = cv::imread(base + ".png");
+  cv::Mat flipped;
+  cv::flip(image, flipped, 1);
+  const FreeSpace fresh = FreeSpaceExtractor(cam).extract(flipped);
+  FreeSpaceOptions lean;
+  lean.floor_likelihood_map = false;
+  for (const FreeSpaceOptions& o : {FreeSpaceOptions(), lean}) {
+    FreeSpaceExtractor extractor(cam, o);
+    extractor.extract(image);
+    const FreeSpace after = extractor.extract(flipped);
+    auto identical = [](const cv::Mat& a, const cv::Mat& b) {  // NaN where NaN was
+      return a.size() == b.size() && a.type() == b.type() && std::memcmp(a.data, b.data, a.total() * a.elemSize()) == 0;
+    };
+    EXPECT_TRUE(identical(after.mask, fresh.mask));
+    EXPECT_TRUE(identical(after.distance, fresh.distance));
+    EXPECT_TRUE(identical(after.non_floor_distance, fresh.non_floor_distance));
+    EXPECT_EQ(after.outlines, fresh.outlines);
+    EXPECT_EQ(after.confidence, fresh.confidence);
+    if (o.floor_likelihood_map)
+      EXPECT_TRUE(identical(after.floor_likelihood, fresh.floor_likelihood));
+    else
+      EXPECT_TRUE(after.floor_likelihood.empty());
+  }
 }
 
 TEST(FreeSpace, AFrameTheCallerKeepsIsNotWrittenOverByTheNext) {

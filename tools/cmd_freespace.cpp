@@ -32,6 +32,7 @@ int run(const FreeSpaceCommand& o) {
   FreeSpaceOptions fo;
   fo.threshold = o.threshold;
   fo.hybrid_lambda = o.hybrid;
+  fo.floor_likelihood_map = false;  // not among the outputs
   const FreeSpace fs = extractFreeSpace(image, cam, fo);
   for (const std::string& w : fs.warnings) warn(o.common, "freespace", w);
   const int free = cv::countNonZero(fs.mask);

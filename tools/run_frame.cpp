@@ -94,6 +94,7 @@ std::vector<std::string> frameOutputFiles(const FrameSettings& o, const UnifiedC
 
 NavigatorOptions navigatorOptions(const FrameSettings& o, const UnifiedCamera& cam) {
   NavigatorOptions n;
+  n.free_space.floor_likelihood_map = false;  // no output of run shows it
   n.riemannian.metric = pathMetricOf(o.metric, cam);
   for (PlanningOptions* p : {&n.riemannian, &n.euclidean}) {
     p->saturation_m = o.saturation_m;

@@ -700,7 +700,7 @@ FreeSpace FreeSpaceExtractor::extract(cv::InputArray imageIn) {
     }
     d.model.refit(wc.img, first);
     appearanceCosts(d.work, wc);
-    out.floor_likelihood = wc.likelihood;
+    if (o.floor_likelihood_map) out.floor_likelihood = wc.likelihood;
     cv::Mat unlike;
     if (d.competing) {
       unlike = (wc.likelihood < static_cast<float>(o.non_floor_likelihood)) & w.non_floor_region;

@@ -447,6 +447,7 @@ class FreeSpaceOptions:
     margin: int
     working_scale: float
     first_pass_scale: float
+    floor_likelihood_map: bool
     hybrid_lambda: float
     seed_margin: float
     threshold: float

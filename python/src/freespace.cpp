@@ -86,6 +86,9 @@ void bindFreeSpace(py::module_& m) {
       .def_readwrite("first_pass_scale", &FreeSpaceOptions::first_pass_scale,
                      "with the floor model, the first pass (which teaches the model) runs at this share of the\n"
                      "working resolution, in (0, 1]; 1 = the working resolution (0.5)")
+      .def_readwrite("floor_likelihood_map", &FreeSpaceOptions::floor_likelihood_map,
+                     "hand out FreeSpace.floor_likelihood at full resolution; False leaves it None, for\n"
+                     "callers that never read it: the free space is the same (True)")
       .def_readwrite("hybrid_lambda", &FreeSpaceOptions::hybrid_lambda,
                      "> 0: the hybrid metric Gs + lambda T instead of Gc (0)")
       .def_readwrite("seed_margin", &FreeSpaceOptions::seed_margin, "seed ring radius beyond the blind spot [px] (4)")
@@ -103,7 +106,8 @@ void bindFreeSpace(py::module_& m) {
           << ", threshold=" << o.threshold << ", max_distance=" << o.max_distance
           << ", morphology_radius=" << o.morphology_radius << ", min_hole_area=" << o.min_hole_area
           << ", polygon_tolerance=" << o.polygon_tolerance << ", margin=" << o.margin
-          << ", working_scale=" << o.working_scale << ", first_pass_scale=" << o.first_pass_scale << ")";
+          << ", working_scale=" << o.working_scale << ", first_pass_scale=" << o.first_pass_scale
+          << ", floor_likelihood_map=" << (o.floor_likelihood_map ? "True" : "False") << ")";
         return s.str();
       });
 

@@ -139,6 +139,13 @@ def test_without_a_valley_the_threshold_is_otsus_split():
     assert catageo.automatic_threshold(D, 3.0) == choice.threshold
 
 
+def test_without_the_likelihood_map_the_free_space_is_the_same(parabolic, hall_image, reference):
+    lean = catageo.free_space(hall_image, parabolic, floor_likelihood_map=False)
+    assert lean.floor_likelihood is None and reference.floor_likelihood is not None
+    np.testing.assert_array_equal(lean.mask, reference.mask)
+    np.testing.assert_array_equal(lean.distance, reference.distance)
+
+
 def test_the_options_defaults_are_the_documented_ones():
     # The defaults catageo/freespace.hpp documents.
     o = catageo.FreeSpaceOptions()
@@ -148,6 +155,7 @@ def test_the_options_defaults_are_the_documented_ones():
     assert (o.median_size, o.competing_front, o.margin, o.working_scale) == (5, -1, 1, 0.0)
     assert (o.seed_margin, o.threshold, o.max_distance, o.morphology_radius) == (4.0, 0.0, 3.0, 2)
     assert (o.min_hole_area, o.polygon_tolerance, o.hybrid_lambda, o.first_pass_scale) == (30.0, 0.5, 0.0, 0.5)
+    assert o.floor_likelihood_map is True and "floor_likelihood_map=True" in repr(o)
     o = catageo.FreeSpaceOptions(first_pass_scale=1.0)
     assert o.first_pass_scale == 1.0 and "first_pass_scale=1" in repr(o)
     o = catageo.FreeSpaceOptions(working_scale=0.5, non_floor_likelihood=0.1, non_floor_appearance=0.5,

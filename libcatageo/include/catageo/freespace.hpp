@@ -110,6 +110,11 @@ struct FreeSpaceOptions {
   /// resolution, in (0, 1]; 1 = the working resolution. It is a quarter of
   /// the pixels at 0.5, and the model learns about as well from it.
   double first_pass_scale = 0.5;
+  /// Hand out FreeSpace::floor_likelihood, the model's likelihood upsampled
+  /// to full resolution (a float per pixel written each frame, 1.9 MB at
+  /// 800x600); false leaves it empty, for callers that never read it (the
+  /// free space is the same either way).
+  bool floor_likelihood_map = true;
 };
 
 /// How the threshold was chosen.
@@ -138,7 +143,8 @@ struct FreeSpace {
   /// What a user should know (a fallback rule, a seed ring on the robot):
   /// tools print them on stderr.
   std::vector<std::string> warnings;
-  /// The floor likelihood in [0, 1] (CV_32F), when the appearance model is on.
+  /// The floor likelihood in [0, 1] (CV_32F), when the appearance model is
+  /// on and FreeSpaceOptions::floor_likelihood_map is set.
   cv::Mat floor_likelihood;
   /// The non-floor front's distance (CV_32F, NaN where not computed), when
   /// on. Where the floor front came first by more than competing_limit / 3,
