@@ -212,22 +212,39 @@ int main(int argc, char** argv) {
   if (benchmark::ReportUnrecognizedArguments(argc, argv)) return 1;
   benchmark::RunSpecifiedBenchmarks();
   benchmark::Shutdown();
-  // The reference ratio, both timed here as medians of 5.
+  // The reference ratio, all timed here as medians of 5: the lattice
+  // solver (the one the pixel-grid target is for; its set-up is per camera)
+  // and the mesh solver on the grid's triangle mesh.
+  auto median5 = [](auto&& solve) {
+    std::vector<double> ms;
+    for (int i = 0; i < 5; ++i) ms.push_back(solve());
+    std::sort(ms.begin(), ms.end());
+    return ms[2];
+  };
+  GridCase& g = gridCase("hyperbolic_800x600.yaml", true, false);
+  const double lattice = median5([&] {
+    g.solver->clearSources();
+    g.solver->addSourcePoint({500.0, 300.0});
+    return g.solver->solve().seconds * 1e3;
+  });
   Case& c = sphereCase("hyperbolic_800x600.yaml", true);
-  c.solver->clearSources();
-  c.solver->addSourcePoint({500.0, 300.0});
-  std::vector<double> ours;
-  for (int i = 0; i < 5; ++i) ours.push_back(c.solver->solve().seconds * 1e3);
-  std::sort(ours.begin(), ours.end());
+  const double mesh = median5([&] {
+    c.solver->clearSources();
+    c.solver->addSourcePoint({500.0, 300.0});
+    return c.solver->solve().seconds * 1e3;
+  });
   const double ms = bench::scikitFmmMilliseconds();
-  std::cout << "\ncatageo: sphere-metric solve on the whole 800x600 grid (" << c.mesh.vertexCount()
-            << " vertices): " << ours[2] << " ms, " << c.mesh.vertexCount() / ours[2] / 1e3
-            << " M vertices/s (median of 5)\n";
+  const double n = static_cast<double>(c.mesh.vertexCount());
+  std::cout << "\ncatageo, sphere metric, whole 800x600 grid (" << c.mesh.vertexCount() << " vertices), medians of 5:\n"
+            << "  lattice solver (GridFastMarching): " << lattice << " ms, " << n / lattice / 1e3 << " M vertices/s\n"
+            << "  mesh solver (FastMarching on the grid's triangles): " << mesh << " ms, " << n / mesh / 1e3
+            << " M vertices/s\n";
   if (std::isnan(ms)) {
     std::cout << "scikit-fmm reference: not installed (pip install scikit-fmm numpy)\n";
   } else {
     std::cout << "scikit-fmm reference: isotropic first-order solve on 800x600: " << ms
-              << " ms (median of 5); ratio catageo / scikit-fmm = " << ours[2] / ms << "\n";
+              << " ms (median of 5); ratio lattice / scikit-fmm = " << lattice / ms
+              << ", mesh / scikit-fmm = " << mesh / ms << "\n";
   }
   return 0;
 }
