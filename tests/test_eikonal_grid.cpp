@@ -6,6 +6,7 @@
 // triangles split), speed fields, regions, boundary sources, stopping, and
 // backtracked geodesics against exact great circles.
 #include "accuracy.hpp"
+#include "grid_access.hpp"
 
 #include <catageo/calibration.hpp>
 #include <catageo/eikonal.hpp>
@@ -445,4 +446,40 @@ TEST(GridEikonal, AnUntidyQueueStaysWithinAboutItsBucketWidth) {
   EXPECT_THROW(fm.solve(bad), InvalidArgument);
   bad.bucket_width = NAN;
   EXPECT_THROW(fm.solve(bad), InvalidArgument);
+}
+
+TEST(GridEikonal, SamplesWrittenInThePlaceOfTheSolversOwnGiveWhatACopyGives) {
+  // The free-space fronts write each front's metric straight into the
+  // solver's samples (GridFastMarchingAccess) and setMetricSamples then
+  // only checks them: the distances are those of the same samples handed
+  // over as an image of their own, and a metric shared with another
+  // GridMetric is never written through.
+  const cv::Mat mask = discMask(121, 55);
+  cv::Mat samples(mask.size(), CV_32FC3);
+  cv::RNG rng(7);
+  for (int y = 0; y < samples.rows; ++y)
+    for (int x = 0; x < samples.cols; ++x) {  // SPD, anisotropy up to 2, a few pixels undefined
+      const float a = rng.uniform(0.5f, 2.0f), c = rng.uniform(0.5f, 2.0f), b = rng.uniform(-0.4f, 0.4f);
+      samples.at<cv::Vec3f>(y, x) = rng.uniform(0, 50) == 0 ? cv::Vec3f(1.0f, 2.0f, 1.0f) : cv::Vec3f(a, b, c);
+    }
+  GridFastMarching copied(GridMetric::fromSamples(cv::Mat(mask.size(), CV_32FC3, cv::Scalar(1, 0, 1)), mask));
+  copied.setMetricSamples(samples, mask);
+  copied.addSourcePoint({60.2, 59.7});
+  copied.solve();
+  GridFastMarching in_place(GridMetric::fromSamples(cv::Mat(mask.size(), CV_32FC3, cv::Scalar(3, 1, 2)), mask));
+  cv::Mat view = detail::GridFastMarchingAccess::samplesToWrite(in_place);
+  ASSERT_EQ(view.size(), mask.size());
+  samples.copyTo(view);
+  EXPECT_EQ(view.data, detail::GridFastMarchingAccess::samplesToWrite(in_place).data);  // written in place
+  in_place.setMetricSamples(view, mask);
+  in_place.addSourcePoint({60.2, 59.7});
+  in_place.solve();
+  const cv::Mat a = copied.distance(), b = in_place.distance();
+  EXPECT_EQ(cv::countNonZero((a == a) != (b == b)), 0);  // reached where the copy's front was
+  EXPECT_EQ(cv::countNonZero((a != b) & (a == a)), 0);   // to the bit
+  EXPECT_EQ(in_place.metric().definedPixels(), copied.metric().definedPixels());
+  EXPECT_LT(in_place.metric().definedPixels(), static_cast<size_t>(cv::countNonZero(mask)));  // the non-SPD ones
+  // Shared: nothing to write through.
+  const GridMetric shared = in_place.metric();
+  EXPECT_TRUE(detail::GridFastMarchingAccess::samplesToWrite(in_place).empty());
 }

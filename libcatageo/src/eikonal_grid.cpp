@@ -6,6 +6,7 @@
 // index offsets with no bounds check.
 #include <catageo/eikonal.hpp>
 
+#include "grid_access.hpp"
 #include "arrays.hpp"
 #include "bucket_queue.hpp"
 #include "vertex_heap.hpp"
@@ -325,6 +326,8 @@ bool fillRows(GridMetricData& d, const cv::Mat& t, const cv::Mat& domain) {
     const uint8_t* dom = domain.empty() ? nullptr : domain.ptr<uint8_t>(y);
     const T* s = t.ptr<T>(y);
     float* g = &d.g[3 * d.index(0, y)];
+    // Samples written in place (GridFastMarchingAccess) are only checked.
+    const bool in_place = static_cast<const void*>(s) == static_cast<const void*>(g);
     uint8_t* defined = &d.defined[d.index(0, y)];
     for (int x = 0; x < t.cols; ++x, g += 3, s += 3) {
       if ((dom && !dom[x]) || !isSpd(s[0], s[1], s[2])) {
@@ -332,9 +335,11 @@ bool fillRows(GridMetricData& d, const cv::Mat& t, const cv::Mat& domain) {
         defined[x] = 0;
         continue;
       }
-      g[0] = static_cast<float>(s[0]);
-      g[1] = static_cast<float>(s[1]);
-      g[2] = static_cast<float>(s[2]);
+      if (!in_place) {
+        g[0] = static_cast<float>(s[0]);
+        g[1] = static_cast<float>(s[1]);
+        g[2] = static_cast<float>(s[2]);
+      }
       // Doubles rounded to float may lose the positive definiteness of a
       // near-singular G; floats are stored as they come, tested once.
       if constexpr (std::is_same_v<T, double>) {
@@ -405,6 +410,14 @@ size_t GridMetric::memoryBytes() const noexcept {
 }
 
 // --- GridFastMarching -------------------------------------------------------
+
+cv::Mat detail::GridFastMarchingAccess::samplesToWrite(GridFastMarching& solver) {
+  GridFastMarchingData& d = *solver.d_;
+  if (d.metric.d_.use_count() != 1) return {};
+  GridMetricData& m = *d.metric.d_;
+  return cv::Mat(m.height, m.width, CV_32FC3, m.g.data() + 3 * static_cast<size_t>(m.index(0, 0)),
+                 static_cast<size_t>(m.stride) * 3 * sizeof(float));
+}
 
 GridFastMarching::GridFastMarching(const GridMetric& metric) : d_(std::make_unique<GridFastMarchingData>()) {
   setMetric(metric);

@@ -5,6 +5,7 @@
 #include <catageo/mesh.hpp>
 
 #include "freespace_cues.hpp"
+#include "grid_access.hpp"
 
 #include <opencv2/imgproc.hpp>
 
@@ -335,6 +336,15 @@ struct Level {
       : size(s), scale(static_cast<double>(s.width) / full.imageSize().width), camera(scaledCamera(full, s)),
         layout(camera, o, scale), cues(cueBox(layout.domain, o, scale, likelihood_sigma)) {}
 
+  // Where a front's metric is written: the solver's own samples once it
+  // has a solver (setMetricSamples then reads them in place), else `own`.
+  cv::Mat metricToWrite(cv::Mat& own) {
+    if (solver) {
+      cv::Mat in_solver = detail::GridFastMarchingAccess::samplesToWrite(*solver);
+      if (!in_solver.empty()) return in_solver;
+    }
+    return own;
+  }
   // The metric is a front's own (rewritten for each), so its domain is
   // where the front may go: region (within the mirror) or the mirror.
   void marchInto(const cv::Mat& metric, const cv::Mat& region) {
@@ -527,8 +537,7 @@ FreeSpace FreeSpaceExtractor::extract(cv::InputArray imageIn) {
           "own body on the ring?) and were not used";
     out.warnings.push_back(os.str());
   }
-  cv::Mat& G = d.reused.metric;  // each front's metric in turn, in one buffer
-  const auto hybridSphere = [&](Level& lv) {
+  const auto hybridSphere = [&](Level& lv, cv::Mat& G) {
     if (o.hybrid_lambda <= 0.0) return;
     if (!lv.sphere) lv.sphere = std::make_unique<GridMetric>(MetricField::sphere(lv.camera), lv.size, lv.layout.domain);
     G += lv.sphere->samples();
@@ -552,8 +561,9 @@ FreeSpace FreeSpaceExtractor::extract(cv::InputArray imageIn) {
       cv::pow(c.likelihood * (static_cast<float>(o.non_floor_appearance) * c.lambda), 2.0, d.reused.non_floor_cost);
       cost = d.reused.non_floor_cost;
     }
+    cv::Mat G = lv.metricToWrite(d.reused.metric);
     detail::edgeMetric(c.edges, cv::Mat(), cost, o.colour.epsilon, o.colour.scale, d.anisotropy, G);
-    hybridSphere(lv);
+    hybridSphere(lv, G);
     lv.marchInto(G, lv.layout.non_floor_region);
     lv.solver->addSourceMask(seeds);
     // Beyond the limit its value changes nothing: the floor front stops
@@ -584,8 +594,9 @@ FreeSpace FreeSpaceExtractor::extract(cv::InputArray imageIn) {
   ValleyFinder finder(o.max_distance);
   auto floorFront = [&](Level& lv, const Cues& c, cv::Mat& distance, double& threshold, double reach = INFINITY) {
     const Layout& l = lv.layout;
+    cv::Mat G = lv.metricToWrite(d.reused.metric);
     detail::edgeMetric(c.edges, c.edge_weight, c.floor_cost, o.colour.epsilon, o.colour.scale, d.anisotropy, G);
-    hybridSphere(lv);
+    hybridSphere(lv, G);
     if (!l.body.empty()) {
       const cv::Vec3f eps(static_cast<float>(o.colour.epsilon), 0.0f, static_cast<float>(o.colour.epsilon));
       for (int y = 0; y < G.rows; ++y) {

@@ -110,6 +110,7 @@ namespace detail {
 struct FastMarchingData;
 struct GridMetricData;
 struct GridFastMarchingData;
+struct GridFastMarchingAccess;  // the free-space fronts' way in (src/grid_access.hpp)
 }
 
 /// Kimmel–Sethian fast marching on a fixed mesh and metric. Construction
@@ -204,6 +205,7 @@ class CATAGEO_EXPORT GridMetric {
 
  private:
   friend class GridFastMarching;
+  friend struct detail::GridFastMarchingAccess;
   explicit GridMetric(std::shared_ptr<detail::GridMetricData> d);
   std::shared_ptr<detail::GridMetricData> d_;  // shared, never changed once shared
 };
@@ -282,6 +284,7 @@ class CATAGEO_EXPORT GridFastMarching {
   size_t memoryBytes() const noexcept;
 
  private:
+  friend struct detail::GridFastMarchingAccess;
   std::unique_ptr<detail::GridFastMarchingData> d_;
 };
 
