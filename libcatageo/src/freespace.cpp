@@ -359,7 +359,8 @@ struct Level {
 // What a level's fronts read in one frame: its image, its edges, the
 // floor's likelihood and the costs made of it.
 struct Cues {
-  cv::Mat img, tensor, edges, likelihood, lmin, floor_cost, edge_weight;
+  cv::Mat raw, img;  // the level's image, and that image with the median in the box
+  cv::Mat tensor, edges, likelihood, lmin, floor_cost, edge_weight;
   float lambda = 0.0f;  // costs per pixel are per full-resolution pixel
   std::vector<uint8_t> keep;  // the seeds used
 };
@@ -495,24 +496,36 @@ FreeSpace FreeSpaceExtractor::extract(cv::InputArray imageIn) {
 
   // What each level's fronts read (Cues): its image, its edges (after a
   // median filter that removes thin lines), the floor's likelihood and the
-  // costs made of it. cuesOf starts from the level's image in c.img.
+  // costs made of it. cuesOf starts from the level's image in c.raw.
   auto cuesOf = [&](const Level& lv, Cues& c) {
     c.lambda = static_cast<float>(d.appearance / lv.scale);
     // The cues of the mirror's box only (cueBox): the same values there.
-    // The median is written over the level's image in that box, so the
-    // floor model learns and reads the image without its thin lines too.
-    cv::Mat boxed = c.img(lv.cues);
+    // The level's image is the median in that box and the raw image
+    // around it, so the floor model learns and reads the image without
+    // its thin lines too.
     const int median = medianAt(o, lv.scale);
     if (median > 1) {
+      if (c.img.size() != c.raw.size() || c.img.type() != c.raw.type() || c.img.data == c.raw.data)
+        c.img.create(c.raw.size(), c.raw.type());
+      // Around the box, the raw image; in it, the median of the raw box (into
+      // another image: OpenCV's median in place first copies the box).
+      const cv::Rect& b = lv.cues;
+      for (const cv::Rect& r : {cv::Rect(0, 0, c.raw.cols, b.y), cv::Rect(0, b.br().y, c.raw.cols, c.raw.rows - b.br().y),
+                                cv::Rect(0, b.y, b.x, b.height), cv::Rect(b.br().x, b.y, c.raw.cols - b.br().x, b.height)})
+        if (!r.empty()) c.raw(r).copyTo(c.img(r));
+      cv::Mat boxed = c.img(b);
       if (median <= 5) {
-        cv::medianBlur(boxed, boxed, median);  // in place: OpenCV filters a bordered copy
+        cv::medianBlur(c.raw(b), boxed, median);
       } else {  // OpenCV's large medians need 8 bits
         cv::Mat u8;
-        boxed.convertTo(u8, CV_8U, 255.0);
+        c.raw(b).convertTo(u8, CV_8U, 255.0);
         cv::medianBlur(u8, u8, median);
         u8.convertTo(boxed, CV_32F, 1.0 / 255.0);
       }
+    } else {
+      c.img = c.raw;
     }
+    const cv::Mat boxed = c.img(lv.cues);
     if (o.hybrid_lambda > 0.0)
       structureTensor(boxed, o.colour.tensor).convertTo(c.tensor, CV_32FC3, o.hybrid_lambda);
     else
@@ -524,7 +537,7 @@ FreeSpace FreeSpaceExtractor::extract(cv::InputArray imageIn) {
     detail::principalEdges(c.tensor, inside);
   };
   Cues& wc = d.reused.work;
-  detail::workingImage(image, d.work.size, wc.img);
+  detail::workingImage(image, d.work.size, wc.raw);
   cuesOf(d.work, wc);
   wc.keep.assign(w.seeds.size(), 1);
   if (d.appearance > 0.0) d.model.learn(wc.img, w.seeds, w.seed_sector, kSectors, wc.keep);
@@ -675,7 +688,7 @@ FreeSpace FreeSpaceExtractor::extract(cv::InputArray imageIn) {
       for (int sector : d.probe->layout.seed_sector) pc.keep.push_back(sector_used[sector]);
       if (std::find(pc.keep.begin(), pc.keep.end(), 1) != pc.keep.end()) {
         first_level = d.probe.get();
-        cv::resize(wc.img, pc.img, first_level->size, 0, 0, cv::INTER_AREA);
+        cv::resize(wc.img, pc.raw, first_level->size, 0, 0, cv::INTER_AREA);
         cuesOf(*first_level, pc);
       }
     }
