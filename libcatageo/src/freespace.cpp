@@ -506,7 +506,7 @@ FreeSpace FreeSpaceExtractor::extract(cv::InputArray imageIn) {
     const int median = medianAt(o, lv.scale);
     if (median > 1) {
       if (c.img.size() != c.raw.size() || c.img.type() != c.raw.type() || c.img.data == c.raw.data)
-        c.img.create(c.raw.size(), c.raw.type());
+        c.img = cv::Mat(c.raw.size(), c.raw.type());  // its own memory (create would keep a shared one)
       // Around the box, the raw image; in it, the median of the raw box (into
       // another image: OpenCV's median in place first copies the box).
       const cv::Rect& b = lv.cues;
