@@ -8,6 +8,7 @@
 //   build/bench/catageo_bench_eikonal --benchmark_repetitions=5
 #include "accuracy.hpp"
 #include "scikit_fmm.hpp"
+#include "timing.hpp"
 
 #include <catageo/calibration.hpp>
 #include <catageo/eikonal.hpp>
@@ -215,24 +216,18 @@ int main(int argc, char** argv) {
   // The reference ratio, all timed here as medians of 5: the lattice
   // solver (the one the pixel-grid target is for; its set-up is per camera)
   // and the mesh solver on the grid's triangle mesh.
-  auto median5 = [](auto&& solve) {
+  auto median5 = [](auto& solver) {  // from (500, 300), as scikit-fmm solves
     std::vector<double> ms;
-    for (int i = 0; i < 5; ++i) ms.push_back(solve());
-    std::sort(ms.begin(), ms.end());
-    return ms[2];
+    for (int i = 0; i < 5; ++i) {
+      solver.clearSources();
+      solver.addSourcePoint({500.0, 300.0});
+      ms.push_back(solver.solve().seconds * 1e3);
+    }
+    return bench::median(ms);
   };
-  GridCase& g = gridCase("hyperbolic_800x600.yaml", true, false);
-  const double lattice = median5([&] {
-    g.solver->clearSources();
-    g.solver->addSourcePoint({500.0, 300.0});
-    return g.solver->solve().seconds * 1e3;
-  });
+  const double lattice = median5(*gridCase("hyperbolic_800x600.yaml", true, false).solver);
   Case& c = sphereCase("hyperbolic_800x600.yaml", true);
-  const double mesh = median5([&] {
-    c.solver->clearSources();
-    c.solver->addSourcePoint({500.0, 300.0});
-    return c.solver->solve().seconds * 1e3;
-  });
+  const double mesh = median5(*c.solver);
   const double ms = bench::scikitFmmMilliseconds();
   const double n = static_cast<double>(c.mesh.vertexCount());
   std::cout << "\ncatageo, sphere metric, whole 800x600 grid (" << c.mesh.vertexCount() << " vertices), medians of 5:\n"

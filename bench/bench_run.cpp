@@ -16,6 +16,7 @@
 // waited for a core. (With more OpenCV threads, the CPU figures leave out
 // the worker threads.)
 #include "scikit_fmm.hpp"
+#include "timing.hpp"
 
 #include <catageo/calibration.hpp>
 #include <catageo/navigator.hpp>
@@ -36,6 +37,7 @@
 #include <vector>
 
 using namespace catageo;
+using bench::median;
 
 namespace {
 
@@ -53,11 +55,6 @@ double threadPageFaults() {
   rusage u{};
   getrusage(RUSAGE_THREAD, &u);
   return static_cast<double>(u.ru_minflt);
-}
-
-double median(std::vector<double> v) {
-  std::sort(v.begin(), v.end());
-  return v.empty() ? 0.0 : v[v.size() / 2];
 }
 
 struct Scene {
