@@ -483,3 +483,61 @@ TEST(GridEikonal, SamplesWrittenInThePlaceOfTheSolversOwnGiveWhatACopyGives) {
   const GridMetric shared = in_place.metric();
   EXPECT_TRUE(detail::GridFastMarchingAccess::samplesToWrite(in_place).empty());
 }
+
+TEST(GridEikonal, TheNeighboursUpdatedFourToARegisterGetTheScalarUpdatesFloats) {
+  // Where there is SSE2 the neighbours of an accepted pixel are updated
+  // four to a register (edge, both stencil triangles and the improvement
+  // test without a branch on which pixels are accepted); elsewhere one by
+  // one. Both must give the same floats, in the same order of the queue,
+  // so the same distances to the bit: with random metrics that are all
+  // acute and ones with obtuse (split) triangles among them, a speed, a
+  // ceiling, a region, point, pixel and mask sources, and both queues.
+  const cv::Mat mask = discMask(131, 60);
+  cv::RNG rng(11);
+  for (const double anisotropy : {2.0, 6.0}) {
+    cv::Mat samples(mask.size(), CV_32FC3), speed(mask.size(), CV_32F), ceiling(mask.size(), CV_32F);
+    for (int y = 0; y < mask.rows; ++y)
+      for (int x = 0; x < mask.cols; ++x) {
+        const cv::Matx22d G = rotatedMetric(rng.uniform(1.0, anisotropy), rng.uniform(0.0, 180.0)) * rng.uniform(0.3, 3.0);
+        samples.at<cv::Vec3f>(y, x) = rng.uniform(0, 80) == 0 ? cv::Vec3f(1.0f, 2.0f, 1.0f)  // not SPD: undefined
+                                                                : cv::Vec3f(G(0, 0), G(0, 1), G(1, 1));
+        speed.at<float>(y, x) = rng.uniform(0, 60) == 0 ? 0.0f : rng.uniform(0.2f, 1.5f);
+        ceiling.at<float>(y, x) = x > 90 && y > 40 && y < 60 ? 5.0f : NAN;
+      }
+    const GridMetric metric = GridMetric::fromSamples(samples, mask);
+    if (anisotropy > 2.5) EXPECT_GT(metric.obtuseTriangles(), 0u);
+    cv::Mat region = mask.clone(), band(mask.size(), CV_8U, cv::Scalar(0));
+    cv::rectangle(region, {20, 64}, {110, 66}, cv::Scalar(0), -1);  // a wall with a gap at its ends
+    cv::rectangle(band, {10, 100}, {120, 103}, cv::Scalar(255), -1);
+    for (int variant = 0; variant < 4; ++variant) {
+      auto solve = [&](bool scalar) {
+        GridFastMarching fm(metric);
+        detail::GridFastMarchingAccess::setScalarRing(fm, scalar);
+        FastMarchingOptions o;
+        if (variant == 0) {
+          fm.addSourcePoint({65.3, 64.8});
+        } else if (variant == 1) {
+          fm.setSpeed(speed);
+          fm.addSourcePixel({40, 30});
+          fm.addSourcePixel({90, 100}, 3.5);
+          o.bucket_width = 0.05;
+          o.max_distance = 200.0;
+        } else if (variant == 2) {
+          fm.setRegion(region);
+          fm.setCeiling(ceiling);
+          fm.addSourceMask(band & mask);
+          o.bucket_width = 0.2;
+          o.max_distance = 1e4;
+        } else {
+          fm.addBoundarySources();
+        }
+        fm.solve(o);
+        return fm.distance().clone();  // a view of the solver's own, which goes
+      };
+      const cv::Mat a = solve(true), b = solve(false);
+      EXPECT_GT(cv::countNonZero(a == a), 1000) << anisotropy << " " << variant;
+      EXPECT_EQ(cv::countNonZero((a == a) != (b == b)), 0) << anisotropy << " " << variant;  // the same pixels reached
+      EXPECT_EQ(cv::countNonZero((a != b) & (a == a)), 0) << anisotropy << " " << variant;   // at the same floats
+    }
+  }
+}

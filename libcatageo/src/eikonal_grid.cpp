@@ -18,6 +18,10 @@
 #include <sstream>
 #include <type_traits>
 
+#if defined(__SSE2__)
+#include <emmintrin.h>
+#endif
+
 namespace catageo {
 namespace detail {
 
@@ -55,6 +59,167 @@ constexpr Form kEdge[8] = {edgeForm(0), edgeForm(1), edgeForm(2), edgeForm(3),
                            edgeForm(4), edgeForm(5), edgeForm(6), edgeForm(7)};
 constexpr Form kTriA[8] = {triA(0), triA(1), triA(2), triA(3), triA(4), triA(5), triA(6), triA(7)};
 constexpr Form kTriB[8] = {triB(0), triB(1), triB(2), triB(3), triB(4), triB(5), triB(6), triB(7)};
+
+#if defined(__SSE2__)
+// The forms of the updates of a pixel's eight neighbours through it, one
+// lane per neighbour k: neighbour k sees the pixel in direction j = k + 4,
+// in its triangles j (the pixel first) and j - 1 (the pixel second).
+struct LaneForms {
+  alignas(16) float c[3][8];
+};
+constexpr LaneForms laneForms(const Form* forms, int shift) {
+  LaneForms f{};
+  for (int k = 0; k < 8; ++k) {
+    const Form& g = forms[(k + shift) & 7];
+    f.c[0][k] = g.c11;
+    f.c[1][k] = g.c12;
+    f.c[2][k] = g.c22;
+  }
+  return f;
+}
+constexpr LaneForms kLaneEdge = laneForms(kEdge, 4), kLaneA1 = laneForms(kTriA, 4), kLaneB1 = laneForms(kTriB, 4),
+                    kLaneEdge2 = laneForms(kEdge, 3), kLaneA2 = laneForms(kTriA, 3), kLaneB2 = laneForms(kTriB, 3);
+
+struct Lanes {
+  __m128 c0, c1, c2;  // (g11, g12, g22), four pixels
+};
+inline __m128 formOf(const LaneForms& f, int h, const Lanes& m) {
+  return _mm_add_ps(_mm_add_ps(_mm_mul_ps(_mm_load_ps(f.c[0] + 4 * h), m.c0), _mm_mul_ps(_mm_load_ps(f.c[1] + 4 * h), m.c1)),
+                    _mm_mul_ps(_mm_load_ps(f.c[2] + 4 * h), m.c2));
+}
+inline __m128 select(__m128 mask, __m128 a, __m128 b) { return _mm_or_ps(_mm_and_ps(mask, a), _mm_andnot_ps(mask, b)); }
+
+// Four lanes of stencilTriangle: the triangle (x; a, b) with the mean metric
+// m and a's and b's distances, +inf where it gives no update or `use` is
+// clear; the same operations in the same order, so the same floats.
+inline __m128 laneTriangle(const LaneForms& fa, const LaneForms& fb, const LaneForms& fc, int h, const Lanes& m,
+                           __m128 D1, __m128 D2, __m128 use) {
+  const __m128 inf = _mm_set1_ps(INFINITY), zero = _mm_setzero_ps();
+  const __m128 A = formOf(fa, h, m), B = formOf(fb, h, m), C = formOf(fc, h, m);
+  const __m128 acute = _mm_cmpnlt_ps(_mm_add_ps(C, B), zero);  // !(C + B < 0), true on NaN as the scalar test
+  const __m128 K = _mm_sub_ps(_mm_mul_ps(m.c0, m.c2), _mm_mul_ps(m.c1, m.c1));
+  const __m128 delta = _mm_sub_ps(D2, D1);
+  const __m128 denom = _mm_sub_ps(A, _mm_mul_ps(delta, delta));
+  const __m128 sq = _mm_sqrt_ps(_mm_div_ps(K, denom));
+  const __m128 minus_b = _mm_xor_ps(B, _mm_set1_ps(-0.0f));
+  const __m128 l = _mm_div_ps(_mm_sub_ps(minus_b, _mm_mul_ps(delta, sq)), A);
+  const __m128 inside = _mm_and_ps(_mm_cmpgt_ps(l, zero), _mm_cmplt_ps(l, _mm_set1_ps(1.0f)));
+  const __m128 ok = _mm_and_ps(_mm_and_ps(use, acute), _mm_and_ps(_mm_cmpgt_ps(denom, zero), inside));
+  return select(ok, _mm_add_ps(_mm_add_ps(D1, _mm_mul_ps(l, delta)), sq), inf);
+}
+
+// Which of a lane's two triangle vertices are accepted, four lanes to a
+// nibble, from the accepted bits of v's axis neighbours (ring 0, 2, 4, 6 as
+// bits 0-3): the triangles' other vertex is ring k - 2 or k - 1 ("after" v,
+// triangle j) and ring k + 2 or k + 1 ("before" v, triangle j - 1).
+constexpr int kAfterAxis[8] = {3, 0, 0, 1, 1, 2, 2, 3}, kBeforeAxis[8] = {1, 1, 2, 2, 3, 3, 0, 0};
+struct AxisBits {
+  uint8_t after[16], before[16];  // 8 lane bits per axis nibble
+};
+constexpr AxisBits axisBits() {
+  AxisBits t{};
+  for (int a = 0; a < 16; ++a)
+    for (int k = 0; k < 8; ++k) {
+      t.after[a] |= static_cast<uint8_t>(((a >> kAfterAxis[k]) & 1) << k);
+      t.before[a] |= static_cast<uint8_t>(((a >> kBeforeAxis[k]) & 1) << k);
+    }
+  return t;
+}
+constexpr AxisBits kAxisBits = axisBits();
+struct LaneMasks {
+  alignas(16) uint32_t m[16][4];
+};
+constexpr LaneMasks laneMasks() {
+  LaneMasks t{};
+  for (int b = 0; b < 16; ++b)
+    for (int l = 0; l < 4; ++l) t.m[b][l] = (b >> l) & 1 ? 0xffffffffu : 0u;
+  return t;
+}
+constexpr LaneMasks kLaneMasks = laneMasks();
+inline __m128 laneMask(unsigned nibble) { return _mm_load_ps(reinterpret_cast<const float*>(kLaneMasks.m[nibble])); }
+
+// (g11, g12, g22) of four pixels, each read as four floats (the metric's
+// array ends with a spare float) and transposed.
+inline Lanes gather(const float* G, int a, int b, int c, int d) {
+  const __m128 p0 = _mm_loadu_ps(G + 3 * a), p1 = _mm_loadu_ps(G + 3 * b), p2 = _mm_loadu_ps(G + 3 * c),
+               p3 = _mm_loadu_ps(G + 3 * d);
+  const __m128 t0 = _mm_unpacklo_ps(p0, p1), t1 = _mm_unpacklo_ps(p2, p3), t2 = _mm_unpackhi_ps(p0, p1),
+               t3 = _mm_unpackhi_ps(p2, p3);
+  return {_mm_movelh_ps(t0, t1), _mm_movehl_ps(t1, t0), _mm_movelh_ps(t2, t3)};
+}
+
+// The candidates of v's neighbours (ring k = v + off[k]) from accepted v at
+// distance Dv, for the lanes in `todo` (bit k): the edge and the two stencil
+// triangles through v, four neighbours to a register, with no branch on
+// which pixels are accepted (`accepted`, `far`: bit k, ring k). They are the
+// scalar update's floats where neither triangle is obtuse at the neighbour
+// (the caller takes the scalar path elsewhere). Returns the lanes whose
+// candidate improves the neighbour as improve() would: finite, within the
+// ceiling CE (if any), and far or below its tentative distance.
+unsigned ringCandidates(const float* G, const float* D, const float* CE, int v, const int* off, float Dv, unsigned todo,
+                        unsigned accepted, unsigned far, float* best) {
+  const float* gv = &G[3 * v];
+  const Lanes gvs{_mm_set1_ps(gv[0]), _mm_set1_ps(gv[1]), _mm_set1_ps(gv[2])};
+  const __m128 dv = _mm_set1_ps(Dv), inf = _mm_set1_ps(INFINITY), half = _mm_set1_ps(0.5f),
+               third = _mm_set1_ps(1.0f / 3.0f);
+  const unsigned axis = (accepted & 1u) | ((accepted >> 1) & 2u) | ((accepted >> 2) & 4u) | ((accepted >> 3) & 8u);
+  const unsigned after = kAxisBits.after[axis] & todo, before = kAxisBits.before[axis] & todo;
+  Lanes g[2];
+  __m128 d[2];
+  for (int h = 0; h < 2; ++h) {
+    const int a = v + off[4 * h], b = v + off[4 * h + 1], c = v + off[4 * h + 2], e = v + off[4 * h + 3];
+    g[h] = gather(G, a, b, c, e);
+    d[h] = _mm_set_ps(D[e], D[c], D[b], D[a]);
+  }
+  // The axis neighbours' metric and distances, where a triangle needs them.
+  Lanes ax{};
+  const __m128 axd = _mm_shuffle_ps(d[0], d[1], _MM_SHUFFLE(2, 0, 2, 0));
+  if (after | before) ax = gather(G, v + off[0], v + off[2], v + off[4], v + off[6]);
+  auto mean3 = [&](const Lanes& x, const Lanes& p, const Lanes& q) {  // ((x + p) + q) / 3, as the scalar sum
+    return Lanes{_mm_mul_ps(_mm_add_ps(_mm_add_ps(x.c0, p.c0), q.c0), third),
+                 _mm_mul_ps(_mm_add_ps(_mm_add_ps(x.c1, p.c1), q.c1), third),
+                 _mm_mul_ps(_mm_add_ps(_mm_add_ps(x.c2, p.c2), q.c2), third)};
+  };
+  auto pick = [](const Lanes& l, auto shuffle) { return Lanes{shuffle(l.c0), shuffle(l.c1), shuffle(l.c2)}; };
+  auto lanes = [&](int h, auto to_after, auto to_before) {
+    const unsigned lane_after = (after >> (4 * h)) & 15u, lane_before = (before >> (4 * h)) & 15u;
+    const Lanes& x = g[h];
+    const Lanes em{_mm_mul_ps(half, _mm_add_ps(x.c0, gvs.c0)), _mm_mul_ps(half, _mm_add_ps(x.c1, gvs.c1)),
+                   _mm_mul_ps(half, _mm_add_ps(x.c2, gvs.c2))};
+    const __m128 len = _mm_sqrt_ps(formOf(kLaneEdge, h, em));
+    __m128 b = select(_mm_cmplt_ps(len, inf), _mm_add_ps(dv, len), inf);
+    // Triangle j: (x; v, after); triangle j - 1: (x; before, v). min(t, b)
+    // is std::min(b, t).
+    if (lane_after) {
+      const __m128 t = laneTriangle(kLaneA1, kLaneB1, kLaneEdge, h, mean3(x, gvs, pick(ax, to_after)), dv,
+                                    to_after(axd), laneMask(lane_after));
+      b = _mm_min_ps(t, b);
+    }
+    if (lane_before) {
+      const __m128 t = laneTriangle(kLaneA2, kLaneB2, kLaneEdge2, h, mean3(x, pick(ax, to_before), gvs),
+                                    to_before(axd), dv, laneMask(lane_before));
+      b = _mm_min_ps(t, b);
+    }
+    _mm_store_ps(best + 4 * h, b);
+    __m128 better = _mm_and_ps(_mm_cmplt_ps(b, inf), _mm_or_ps(laneMask((far >> (4 * h)) & 15u), _mm_cmplt_ps(b, d[h])));
+    if (CE) {
+      const float* ce = CE + v;
+      const int o = 4 * h;
+      better = _mm_and_ps(better, _mm_cmple_ps(b, _mm_set_ps(ce[off[o + 3]], ce[off[o + 2]], ce[off[o + 1]], ce[off[o]])));
+    }
+    return static_cast<unsigned>(_mm_movemask_ps(better)) << (4 * h);
+  };
+  // The axis lanes each lane's triangles read (kAfterAxis, kBeforeAxis).
+  unsigned better = 0;
+  if (todo & 15u)
+    better |= lanes(0, [](__m128 a) { return _mm_shuffle_ps(a, a, _MM_SHUFFLE(1, 0, 0, 3)); },
+                    [](__m128 a) { return _mm_shuffle_ps(a, a, _MM_SHUFFLE(2, 2, 1, 1)); });
+  if (todo >> 4)
+    better |= lanes(1, [](__m128 a) { return _mm_shuffle_ps(a, a, _MM_SHUFFLE(3, 2, 2, 1)); },
+                    [](__m128 a) { return _mm_shuffle_ps(a, a, _MM_SHUFFLE(0, 0, 3, 3)); });
+  return better & todo;
+}
+#endif
 
 struct Offset {
   int dx, dy;
@@ -135,7 +300,7 @@ struct GridMetricData {
     width = size.width;
     height = size.height;
     stride = width + 2;
-    g.assign(3 * padded(), kNaNf);
+    g.assign(3 * padded() + 1, kNaNf);  // a spare float: the ring update reads four per pixel
     defined.assign(padded(), 0);
   }
 
@@ -143,8 +308,13 @@ struct GridMetricData {
   // metric alone, once. A caller that found every triangle acute says so
   // (`acute`) and the pixels are not looked at again.
   void deriveStencils(bool acute = false) {
-    obtuse.assign(padded(), 0);
-    has_far.assign(padded(), 0);
+    // After an acute metric of the same size (a front's, every frame) an
+    // acute one finds both arrays zero already.
+    const bool zero = acute && obtuse_count == 0 && far.empty() && obtuse.size() == padded() && has_far.size() == padded();
+    if (!zero) {
+      obtuse.assign(padded(), 0);
+      has_far.assign(padded(), 0);
+    }
     far.clear();
     defined_count = obtuse_count = unsplit_count = 0;
     if (acute) defined_count = static_cast<size_t>(std::count(defined.begin(), defined.end(), uint8_t(1)));
@@ -242,6 +412,7 @@ struct GridFastMarchingData {
   std::vector<cv::Point2d> source_points;
   size_t marchable_count = 0;
   bool solved = false;
+  bool scalar_ring = false;  // GridFastMarchingAccess::setScalarRing
 
   void resetMarchable() {
     marchable.assign(m->padded(), kOutside);
@@ -364,7 +535,7 @@ void fillFromSamples(GridMetricData& d, cv::InputArray tensorsIn, cv::InputArray
   const cv::Mat domain = checkedDomain(domainIn, t.size(), "grid metric");
   // A metric of the same size (a new one per frame) is rewritten pixel by
   // pixel below, and its padding is still undefined: no fill first.
-  if (d.width != t.cols || d.height != t.rows || d.g.size() != 3 * d.padded()) d.allocate(t.size());
+  if (d.width != t.cols || d.height != t.rows || d.g.size() != 3 * d.padded() + 1) d.allocate(t.size());
   d.field.reset();
   const bool any_obtuse = t.depth() == CV_32F ? fillRows<float>(d, t, domain) : fillRows<double>(d, t, domain);
   d.deriveStencils(!any_obtuse);  // all acute (a bounded-anisotropy metric): no splits to derive
@@ -410,6 +581,10 @@ size_t GridMetric::memoryBytes() const noexcept {
 }
 
 // --- GridFastMarching -------------------------------------------------------
+
+void detail::GridFastMarchingAccess::setScalarRing(GridFastMarching& solver, bool scalar) {
+  solver.d_->scalar_ring = scalar;
+}
 
 cv::Mat detail::GridFastMarchingAccess::samplesToWrite(GridFastMarching& solver) {
   GridFastMarchingData& d = *solver.d_;
@@ -726,6 +901,7 @@ FastMarchingSummary GridFastMarching::solve(const FastMarchingOptions& options) 
   const float* Gx = m.g.data();  // unscaled: which triangles split depends on G alone
   const uint8_t* OB = m.obtuse.data();
   const uint8_t* HF = m.has_far.data();
+  const bool split = m.obtuse_count > 0;  // else no pixel has a split triangle, nor one beyond its neighbours
   const float max_distance = static_cast<float>(std::min<double>(options.max_distance, 3.0e38));
   const float* CE = d.ceiling.empty() ? nullptr : d.ceiling.data();
 
@@ -839,9 +1015,9 @@ FastMarchingSummary GridFastMarching::solve(const FastMarchingOptions& options) 
         break;
       }
     }
-    for (int k = 0; k < 8; ++k) {
+    // Neighbour k of v (not accepted): its edge and two triangles through v.
+    auto updateNeighbour = [&](int k) {
       const int x = v + off[k];
-      if (S[x] >= kAccepted) continue;
       // v is x's neighbour in direction j; x's triangles j-1 and j hold it.
       const int j = (k + 4) & 7;
       float best;
@@ -881,8 +1057,50 @@ FastMarchingSummary GridFastMarching::solve(const FastMarchingOptions& options) 
         }
       }
       improve(x, best);
-    }
-    if (HF[v]) {
+    };
+#if defined(__SSE2__)
+    // The same, four neighbours to a register (ringCandidates).
+    auto updateRing = [&] {
+      unsigned todo = 0, accepted = 0, far = 0;
+#pragma GCC unroll 8
+      for (int k = 0; k < 8; ++k) {
+        const uint8_t sk = S[v + off[k]];
+        todo |= static_cast<unsigned>(sk < kAccepted) << k;
+        accepted |= static_cast<unsigned>(sk == kAccepted) << k;
+        far |= static_cast<unsigned>(sk == kFar) << k;
+      }
+      if (todo) {
+        alignas(16) float cand[8];
+        unsigned better = ringCandidates(G, D, CE, v, off, Dv, todo, accepted, far, cand);
+        // What improve() does where the candidate is better, in k order (the
+        // queue's order within a bucket).
+        auto lower = [&](int k) {
+          const int x = v + off[k];
+          D[x] = cand[k];
+          S[x] = kTrial;
+          queue(x, cand[k]);
+        };
+        if (!split) {
+          for (; better; better &= better - 1) lower(__builtin_ctz(better));
+        } else {
+          for (; todo; todo &= todo - 1) {
+            const int k = __builtin_ctz(todo);
+            const int j = (k + 4) & 7;
+            if (OB[v + off[k]] & ((1u << j) | (1u << ((j + 7) & 7))))
+              updateNeighbour(k);  // a split triangle
+            else if (better & (1u << k))
+              lower(k);
+          }
+        }
+      }
+    };
+    if (!d.scalar_ring)
+      updateRing();
+    else
+#endif
+      for (int k = 0; k < 8; ++k)
+        if (S[v + off[k]] < kAccepted) updateNeighbour(k);
+    if (split && HF[v]) {
       // Pixels whose split triangles have v as a vertex beyond their eight
       // neighbours.
       const int row = v / stride;
