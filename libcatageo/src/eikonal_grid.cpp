@@ -276,7 +276,7 @@ SplitSequence splitTriangle(const float* g, int k) {
 
 struct GridMetricData {
   int width = 0, height = 0, stride = 0;  // padded rows hold width + 2 pixels
-  std::vector<float> g;                   // (g11, g12, g22) per padded pixel
+  std::vector<float> g;                   // (g11, g12, g22) per padded pixel, and a spare float
   std::vector<uint8_t> defined;           // per padded pixel
   std::vector<uint8_t> obtuse;            // bit k: triangle k obtuse at the pixel
   std::vector<uint8_t> has_far;           // some pixel depends on this one through a split
