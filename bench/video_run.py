@@ -10,7 +10,10 @@ video with `--outputs report` on one core. A frame's time is report.json's
 `seconds.total` (decoding, free space, mesh, both plans, writing; start-up
 excluded); a run's figure is the median over its frames. With --baseline, a
 second build runs right after the first on every video, so that both see
-the same machine (each build goes first in every other round).
+the same machine (each build goes first in every other round). Beside the
+median sample's ratio, each sample's own (its frame over the solve of the
+same round, the median over the rounds): the bound holds for every sample
+only if it holds for the slowest.
 
     python3 bench/video_run.py [--catageo BIN] [--baseline BIN] [--rounds N] [--frames N]
 
@@ -128,6 +131,13 @@ def main():
         print(f"{b}: frame / scikit-fmm, the median over the samples, per round: "
               f"{', '.join(f'{x:.3f}' for x in ratios[b])}; median {statistics.median(ratios[b]):.3f} "
               f"(target <= 0.333); peak RSS {rss[b]:.0f} MB")
+        # Each sample against the solve of its own round: the bound holds for
+        # every sample only if it holds for the slowest.
+        per_sample = {n: statistics.median(m / r for m, r in zip(ms[(b, n)], references)) for n in SAMPLES}
+        slowest = max(per_sample, key=per_sample.get)
+        print(f"{b}: per sample, frame / scikit-fmm in the same round (median of rounds): " +
+              ", ".join(f"{n} {x:.3f}" for n, x in per_sample.items()) +
+              f"; slowest {slowest} {per_sample[slowest]:.3f}")
 
 
 if __name__ == "__main__":
