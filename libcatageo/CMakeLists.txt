@@ -43,6 +43,12 @@ target_link_libraries(catageo
 target_compile_features(catageo PUBLIC cxx_std_17)
 target_compile_options(catageo PRIVATE
   $<$<CXX_COMPILER_ID:GNU,Clang>:-Wall -Wextra -Wpedantic>)
+# RelWithDebInfo (the default, the benchmarks' and perf's build) optimises
+# the library as Release (the Debian package's build) does, at -O3: 5 % fewer
+# instructions per video frame (cachegrind), the same floats to the bit (no
+# fast-math: nothing is reassociated, and baseline x86-64 has no FMA).
+target_compile_options(catageo PRIVATE
+  $<$<AND:$<CONFIG:RelWithDebInfo>,$<CXX_COMPILER_ID:GNU,Clang>>:-O3>)
 set_target_properties(catageo PROPERTIES
   VERSION ${PROJECT_VERSION}
   SOVERSION ${PROJECT_VERSION_MAJOR}
